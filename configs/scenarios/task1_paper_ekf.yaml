@@ -15,7 +15,7 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
 expectations:   # On the paper's own Eq. (1)-(2) the faults leave the vehicle airborne but
-  # it cannot hold the path (README, the paper's claims): x drifts ~230 m, y ~330 m.
+  # it cannot hold the path (README, the paper's claims): x drifts ~310 m, y ~200 m (measured 2026-12-17).
   no_crash: true
   max_error_min: {x: 20.0, y: 20.0}
 paper:   # Table 3 (Task 1, faulty), IAE

@@ -14,7 +14,7 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # as task1_paper_ekf: airborne, path lost after the faults (x ~240 m, y ~330 m)
+expectations:   # as task1_paper_ekf: airborne, path lost after the faults (x ~280 m, y ~130 m)
   no_crash: true
   max_error_min: {x: 20.0, y: 20.0}
 paper:   # Table 3 (Task 1, faulty), IAE

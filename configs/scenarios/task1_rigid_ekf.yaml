@@ -14,10 +14,10 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # measured 2026-12-14: x 9.46, y 5.62, z 1.53, phi 0.82, theta 0.89, psi 1.04
+expectations:   # measured 2026-12-17: x 7.67, y 4.12, z 0.72, phi 0.57, theta 0.72, psi 0.28
   no_crash: true
   mission_completed: true
-  iae_max: {x: 12.0, y: 8.0, z: 2.2, phi: 1.2, theta: 1.2, psi: 1.4}
+  iae_max: {x: 9.5, y: 5.5, z: 1.0, phi: 0.75, theta: 0.9, psi: 0.4}
 paper:   # Table 3 (Task 1, faulty), IAE
   at2fbc: {x: 1.4676, y: 1.6185, z: 0.1092, phi: 0.1936, theta: 0.1974, psi: 0.0259}
   gfdtsmc: {x: 4.65, y: 3.720, z: 7.376, phi: 0.125, theta: 0.130, psi: 10.03}

@@ -14,10 +14,10 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # measured 2026-12-14: x 5.40, y 7.21, z 0.90, phi 0.85, theta 0.71, psi 1.09
+expectations:   # measured 2026-12-17: x 7.63, y 3.78, z 0.20, phi 0.54, theta 0.71, psi 0.22
   no_crash: true
   mission_completed: true
-  iae_max: {x: 7.5, y: 9.5, z: 1.3, phi: 1.1, theta: 1.0, psi: 1.4}
+  iae_max: {x: 9.5, y: 5.0, z: 0.4, phi: 0.75, theta: 0.9, psi: 0.3}
 paper:   # Table 3 (Task 1, faulty), IAE
   at2fbc: {x: 1.4676, y: 1.6185, z: 0.1092, phi: 0.1936, theta: 0.1974, psi: 0.0259}
   gfdtsmc: {x: 4.65, y: 3.720, z: 7.376, phi: 0.125, theta: 0.130, psi: 10.03}

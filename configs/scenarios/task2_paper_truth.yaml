@@ -15,6 +15,6 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # airborne, path lost after the faults (x ~220 m, y ~150 m), as Task 1
+expectations:   # airborne, path lost after the faults (x ~250 m, y ~80 m), as Task 1
   no_crash: true
   max_error_min: {x: 20.0, y: 20.0}

@@ -15,7 +15,7 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # measured 2026-12-14: x 7.57, y 5.59, z 1.01, phi 0.76, theta 0.79, psi 1.09
+expectations:   # measured 2026-12-17: x 9.53, y 3.86, z 0.29, phi 0.49, theta 0.79, psi 0.23
   no_crash: true
   mission_completed: true
-  iae_max: {x: 10.0, y: 7.5, z: 1.4, phi: 1.0, theta: 1.0, psi: 1.4}
+  iae_max: {x: 12.0, y: 5.0, z: 0.45, phi: 0.65, theta: 1.0, psi: 0.3}

@@ -13,8 +13,8 @@ initial_yaw_rad: 0.0
 plant_changes:
   - {t_s: 10.0, mass_scale: 1.2, inertia_scale: 1.2}
   - {t_s: 20.0, mass_scale: 1.0, inertia_scale: 1.0}
-expectations:   # measured 2026-12-14: x 4.97, y 3.13, z 0.29, phi 0.50, theta 0.64, psi 0.11
+expectations:   # measured 2026-12-17: x 4.80, y 3.17, z 0.12, phi 0.46, theta 0.59, psi 0.11; max |z error| 0.063 m
   no_crash: true
   mission_completed: true
-  iae_max: {x: 6.5, y: 4.5, z: 0.4, phi: 0.7, theta: 0.85, psi: 0.16}
-  max_error: {z: 0.1}
+  iae_max: {x: 6.0, y: 4.0, z: 0.2, phi: 0.6, theta: 0.75, psi: 0.15}
+  max_error: {z: 0.08}

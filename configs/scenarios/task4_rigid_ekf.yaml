@@ -16,6 +16,6 @@ faults:
   - {t_s: 30.0, motor: 1, loss: 1.0}
   - {t_s: 30.0, motor: 3, loss: 1.0}
 expectations:   # Real sensors excite roll, which nothing can correct after the loss:
-  # the vehicle stays up but drifts away (measured y 75 m, x 15 m in 20 s). The paper's claim fails.
+  # the vehicle stays up but drifts away (measured 2026-12-17: y 97 m, x 20 m in the 20 s after it). The paper's claim fails.
   no_crash: true
   max_error_min: {y: 10.0}
