@@ -105,3 +105,15 @@ def test_short_scenario_flies_judges_and_repeats_exactly(tmp_path):
                                                       "max_error_min.x"}
     # Same scenario, same seed: the same flight, whatever the wall-clock timing was.
     assert reports[1]["iae"] == r["iae"] and reports[1]["max_abs_error"] == r["max_abs_error"]
+
+
+@pytest.mark.parametrize("name", ["task1_rigid_ekf", "task1_rigid_truth"])
+def test_task1_scenarios_meet_their_stated_expectations(tmp_path, name):
+    """The README's main demo (and its truth twin) must hold what its file claims: a gain change
+    that worsens any axis beyond the stated limit fails here, not only in `make demo`."""
+    out = tmp_path / name
+    rc = scenario_main(["run", f"configs/scenarios/{name}.yaml", "--out", str(out), "--no-figures"])
+    r = json.loads((out / "report.json").read_text())
+    failed = [c for c in r["expectations"] if not c["passed"]]
+    assert rc == 0 and r["passed"] and not failed, failed
+    assert r["completed"] and not r["crashed"] and r["items_reached"] == list(range(r["items"]))
