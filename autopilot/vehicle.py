@@ -290,8 +290,11 @@ class Vehicle:
 
     def _attitude_reference(self, yaw_rad: float) -> tuple[float, float, float]:
         """The controller's roll/pitch setpoint where it has one (the cascaded baselines report
-        phi_d/theta_d); AT2FBC's is zero by design (Eq. 27: phi* = theta* = 0)."""
-        d = self.controller.diagnostics() if self._wrench is not None else {}
+        phi_d/theta_d); AT2FBC's is zero by design (Eq. 27: phi* = theta* = 0). Runs with
+        every snapshot, so diagnostics() (AT2FBC's costs ~10 us) is only asked where it has one."""
+        if self._wrench is None or not self.controller.tilt_setpoint:
+            return 0.0, 0.0, yaw_rad
+        d = self.controller.diagnostics()
         return d.get("phi_d", 0.0), d.get("theta_d", 0.0), yaw_rad
 
     def _set_hil(self, connected: bool, box: Outbox) -> None:

@@ -9,7 +9,7 @@ controller has the same shape:
     reset()                     # clears adaptive and integral state
     set_gains(gains)            # live retune (PARAM_SET), keeps adaptive state
     diagnostics() -> dict[str, float]
-    name, gains
+    name, gains, tilt_setpoint  # True: diagnostics() has phi_d, theta_d
 
 Gains fields carry MAVLink parameter metadata:
 ``mqshared.params.specs_from_dataclass(type(gains), gains)``.
@@ -50,6 +50,8 @@ GAINS_DIR = REPO_ROOT / "configs" / "controllers"
 class Controller(Protocol):
     name: str
     gains: object
+    # Whether diagnostics() reports the roll/pitch setpoint (phi_d, theta_d) after an update.
+    tilt_setpoint: bool
 
     def update(self, t_s: float, dt_s: float, est: StateEstimate, ref: Reference) -> Wrench: ...
     def reset(self) -> None: ...

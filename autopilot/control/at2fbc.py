@@ -144,6 +144,7 @@ class AT2FBC:
     """The paper's controller; see the module docstring for the equations."""
 
     name = "at2fbc"
+    tilt_setpoint = False       # phi* = theta* = 0 by design (Eq. 27)
 
     def __init__(self, nominal: Nominal, gains: AT2FBCGains):
         self.nominal = nominal

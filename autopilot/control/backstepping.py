@@ -83,6 +83,7 @@ def attitude_torques(n: Nominal, att_sp, est, ref, accel) -> tuple[float, float,
 
 class Backstepping:
     name = "bc"
+    tilt_setpoint = True        # diagnostics() has phi_d, theta_d
 
     def __init__(self, nominal: Nominal, gains: BCGains):
         self.nominal = nominal

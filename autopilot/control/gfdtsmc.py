@@ -77,6 +77,7 @@ def _sig(x: float, p: float) -> float:
 
 class GFDTSMC:
     name = "gfdtsmc"
+    tilt_setpoint = False       # not in diagnostics()
 
     def __init__(self, nominal: Nominal, gains: GFDTSMCGains):
         self.nominal = nominal

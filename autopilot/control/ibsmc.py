@@ -68,6 +68,7 @@ def _clamp(x: float, lim: float) -> float:
 
 class IBSMC:
     name = "ibsmc"
+    tilt_setpoint = False       # not in diagnostics()
 
     def __init__(self, nominal: Nominal, gains: IBSMCGains):
         self.nominal = nominal

@@ -67,6 +67,7 @@ def _clamp(x: float, lim: float) -> float:
 
 class CascadedPID:
     name = "pid"
+    tilt_setpoint = True        # diagnostics() has phi_d, theta_d
 
     def __init__(self, nominal: Nominal, gains: PIDGains):
         self.nominal = nominal
