@@ -20,7 +20,7 @@ from __future__ import annotations
 
 import struct
 
-from pymavlink.generator.mavcrc import x25crc
+from pymavlink.generator import mavcrc
 
 from mqshared.mavlink_ids import mavlink
 
@@ -29,6 +29,16 @@ _CRC = struct.Struct("<H")
 _MAGIC = mavlink.PROTOCOL_MARKER_V2
 _SIGNED = mavlink.MAVLINK_IFLAG_SIGNED
 _SIGNATURE_LEN = mavlink.MAVLINK_SIGNATURE_BLOCK_LEN
+
+# CRC-16/MCRF4XX of a frame's body + crc_extra. pymavlink's x25crc object wraps
+# fastcrc's function when that is installed; calling the function itself (its initial
+# value is 0xFFFF, as x25crc's) saves the wrapper's Python calls, ~1 us on each of the
+# ~4 frames per step.
+if mavcrc.mcrf4xx is not None:
+    _crc16 = mavcrc.mcrf4xx
+else:
+    def _crc16(buf: bytes) -> int:
+        return mavcrc.x25crc(buf).crc
 
 
 class Kind:
@@ -61,7 +71,7 @@ class Framer:
         header = _HEADER.pack(_MAGIC, len(payload), 0, 0, seq, mav.srcSystem, mav.srcComponent,
                               kind.id_low, kind.id_high)
         body = header[1:] + payload
-        return header[:1] + body + _CRC.pack(x25crc(body + kind.crc_extra).crc)
+        return header[:1] + body + _CRC.pack(_crc16(body + kind.crc_extra))
 
 
 def split(data: bytes, kinds: dict[int, Kind]) -> tuple[list[tuple[int, tuple, bytes]], bytes]:
@@ -87,7 +97,7 @@ def split(data: bytes, kinds: dict[int, Kind]) -> tuple[list[tuple[int, tuple, b
         kind = kinds.get(data[i + 7] | (data[i + 8] << 8) | (data[i + 9] << 16))
         if kind is not None and incompat == 0 and plen <= kind.struct.size:
             body = data[i + 1:i + 10 + plen]
-            if x25crc(body + kind.crc_extra).crc == _CRC.unpack_from(data, i + 10 + plen)[0]:
+            if _crc16(body + kind.crc_extra) == _CRC.unpack_from(data, i + 10 + plen)[0]:
                 found.append((kind.id, kind.struct.unpack(
                     data[i + 10:i + 10 + plen] + bytes(kind.struct.size - plen)), data[i:end]))
             else:
