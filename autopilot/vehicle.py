@@ -49,6 +49,7 @@ from autopilot.link.snapshot import VehicleSnapshot
 from autopilot.settings import VehicleSettings
 from autopilot.topics import FlightMode, MotorCommand
 from autopilot.tuning import vehicle_params
+from mqshared.hil_codec import Framer
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.udp_link import parse_datagram
 
@@ -59,18 +60,6 @@ _SIM_CALL_S = 0.05              # ... while no sensor data comes (the sim may be
 _GCS_STATUS_FLOOR_S = 1.5       # longest wall-time gap between HEARTBEATs to the ground
 _U_INTERVAL_US = 20_000         # NAMED_VALUE_FLOAT U1..U4 (Fig. 9) at 50 Hz sim time
 _ZERO6 = (0.0,) * 6
-
-
-class _SequencedPacker:
-    """msg -> bytes with this link's ids and the next sequence number."""
-
-    def __init__(self, mav):
-        self.mav = mav
-
-    def __call__(self, msg) -> bytes:
-        data = msg.pack(self.mav)
-        self.mav.seq = (self.mav.seq + 1) % 256
-        return data
 
 
 @dataclass
@@ -102,10 +91,12 @@ class Vehicle:
         for mav in (self._hil_mav, self._gcs_mav):
             mav.robust_parsing = True       # garbage becomes BAD_DATA, never an exception
         self._actuators = ActuatorEncoder(self._hil_mav)
-        # Each link numbers its own frames (MAVLink's per-link sequence, used by ground
-        # tools to count loss): pack through these, never msg.pack(mav) directly.
-        self._gcs = _SequencedPacker(self._gcs_mav)
-        self._hil = _SequencedPacker(self._hil_mav)
+        # msg -> bytes with this link's ids and the next sequence number. Each link numbers
+        # its own frames (MAVLink's per-link sequence, used by ground tools to count loss):
+        # pack through these, never msg.pack(mav) directly. Framer.pack gives pymavlink's
+        # bytes at less than half its cost (telemetry is several messages per step).
+        self._gcs = Framer(self._gcs_mav).pack
+        self._hil = Framer(self._hil_mav).pack
         rotors = s.airframe.rotors
         self._thrust_max_n = sum(k * w * w for k, w in zip(rotors.thrust_coeff_n_s2, rotors.speed_max_rad_s))
         self._control_period_us = round(1e6 / s.rate_hz)

@@ -38,3 +38,20 @@ def test_crc_is_pymavlinks():
     for n in list(range(0, 40)) + [280, 1400]:
         buf = bytes(rng.randrange(256) for _ in range(n))
         assert hil_codec._crc16(buf) == x25crc(buf).crc
+
+
+@pytest.mark.parametrize("cls", MESSAGE_CLASSES, ids=lambda c: c.msgname)
+def test_framer_pack_is_pymavlinks_pack(cls):
+    """Every message of the dialect, random fields (zeros, extremes, NaN, short strings):
+    Framer.pack(msg) == msg.pack(mav) byte for byte, and the sequence advances as pymavlink's does."""
+    rng = random.Random(cls.id)
+    ours = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    ref = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    ours.seq = ref.seq = 254                       # wraps within the loop
+    framer = Framer(ours)
+    for _ in range(5):
+        msg = _random_message(cls, rng)
+        expected = msg.pack(ref)
+        ref.seq = (ref.seq + 1) % 256
+        assert framer.pack(msg) == expected
+        assert ours.seq == ref.seq
