@@ -104,10 +104,12 @@ class StreamScheduler:
             self._next = {m: None for m in self._next}
         self._last_t = time_usec
         out = []
+        nexts = self._next
+        soonest = None                      # earliest next time of the enabled streams
         for msg_id, interval in self._interval.items():
             if interval <= 0:
                 continue
-            nxt = self._next[msg_id]
+            nxt = nexts[msg_id]
             if nxt is None:
                 # A new rhythm starts staggered: the k-th stream k control periods in, so the
                 # streams of one rate do not all fall on the same step (each burst of packing
@@ -116,16 +118,22 @@ class StreamScheduler:
                 # stream with stagger 0 (POSITION_TARGET_LOCAL_NED) is sampled at the same sim
                 # times as the forwarded ground truth, whenever the vehicle started streaming.
                 phase = self._stagger[msg_id] % interval
-                nxt = self._next[msg_id] = phase + interval * -(-(time_usec - phase) // interval)
+                nxt = nexts[msg_id] = phase + interval * -(-(time_usec - phase) // interval)
             if time_usec >= nxt:
                 out.append(msg_id)
                 # keep the grid (no drift), but never schedule into the past after a jump
                 nxt += interval
-                self._next[msg_id] = nxt if nxt > time_usec else time_usec + interval
-        out += [m for m in self._oneshots if m not in out]
-        self._oneshots.clear()
-        pending = [n for m, n in self._next.items() if self._interval[m] > 0]
-        self.next_due_us = (0 if None in pending else min(pending)) if pending else time_usec + 1_000_000
+                if nxt <= time_usec:
+                    nxt = time_usec + interval
+                nexts[msg_id] = nxt
+            if soonest is None or nxt < soonest:
+                soonest = nxt
+        if self._oneshots:
+            out += [m for m in self._oneshots if m not in out]
+            self._oneshots.clear()
+        # This runs every control step: the soonest time is kept in the loop above
+        # instead of a second pass over all streams.
+        self.next_due_us = soonest if soonest is not None else time_usec + 1_000_000
         return out
 
 
