@@ -36,6 +36,7 @@ from dataclasses import dataclass, field
 
 from autopilot.allocation import Allocator
 from autopilot.commander import Commander, EventKind
+from autopilot.commander_types import MissionState
 from autopilot.control import make_controller
 from autopilot.estimation import make_estimator
 from autopilot.flight_commands import register_flight_commands
@@ -49,7 +50,7 @@ from autopilot.link.snapshot import VehicleSnapshot
 from autopilot.settings import VehicleSettings
 from autopilot.topics import FlightMode, MotorCommand
 from autopilot.tuning import vehicle_params
-from mqshared.hil_codec import Framer
+from mqshared.hil_codec import Framer, Kind
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.udp_link import parse_datagram
 
@@ -59,6 +60,10 @@ _SIM_HEARTBEAT_S = 1.0          # wall-time HEARTBEAT period to the sim (it star
 _SIM_CALL_S = 0.05              # ... while no sensor data comes (the sim may be starting)
 _GCS_STATUS_FLOOR_S = 1.5       # longest wall-time gap between HEARTBEATs to the ground
 _U_INTERVAL_US = 20_000         # NAMED_VALUE_FLOAT U1..U4 (Fig. 9) at 50 Hz sim time
+_U_NAMES = (b"U1", b"U2", b"U3", b"U4")
+_NAMED_VALUE_FLOAT = Kind(mavlink.MAVLink_named_value_float_message)
+# MISSION_CURRENT.mission_state of each MissionState, looked up once (needed every step)
+_MISSION_STATE = {st: getattr(mavlink, "MISSION_STATE_" + st.name) for st in MissionState}
 _ZERO6 = (0.0,) * 6
 
 
@@ -95,7 +100,8 @@ class Vehicle:
         # its own frames (MAVLink's per-link sequence, used by ground tools to count loss):
         # pack through these, never msg.pack(mav) directly. Framer.pack gives pymavlink's
         # bytes at less than half its cost (telemetry is several messages per step).
-        self._gcs = Framer(self._gcs_mav).pack
+        self._gcs_framer = Framer(self._gcs_mav)
+        self._gcs = self._gcs_framer.pack
         self._hil = Framer(self._hil_mav).pack
         rotors = s.airframe.rotors
         self._thrust_max_n = sum(k * w * w for k, w in zip(rotors.thrust_coeff_n_s2, rotors.speed_max_rad_s))
@@ -248,7 +254,7 @@ class Vehicle:
                     box.gcs.append(self._gcs(m))
                 box.log.append(ev.text)
         missions.current_seq = out.mission_current
-        missions.mission_state = getattr(mavlink, "MISSION_STATE_" + out.mission_state.name)
+        missions.mission_state = _MISSION_STATE[out.mission_state]
         if time_usec >= services.telemetry.scheduler.next_due_us:
             for m in services.tick(self._snapshot(time_usec)):
                 if m.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
@@ -258,8 +264,11 @@ class Vehicle:
             self._next_u_us = time_usec + _U_INTERVAL_US
             w = self._wrench
             ms = time_usec // 1000
-            for name, value in (("U1", w.thrust_n), ("U2", w.roll_nm), ("U3", w.pitch_nm), ("U4", w.yaw_nm)):
-                box.gcs.append(self._gcs(mavlink.MAVLink_named_value_float_message(ms, name.encode(), value)))
+            # Framed from the fields (no message objects: four frames every 5th step), the
+            # payload MAVLink_named_value_float_message(ms, name, value).pack() would frame.
+            frame, payload = self._gcs_framer.frame, _NAMED_VALUE_FLOAT.struct.pack
+            for name, value in zip(_U_NAMES, (w.thrust_n, w.roll_nm, w.pitch_nm, w.yaw_nm)):
+                box.gcs.append(frame(_NAMED_VALUE_FLOAT, payload(ms, value, name)))
 
     def _snapshot(self, time_usec: int) -> VehicleSnapshot:
         out, est = self._out, self._estimate
@@ -277,7 +286,7 @@ class Vehicle:
             thrust_ref_norm=(self._wrench.thrust_n / self._thrust_max_n) if self._wrench is not None else None,
             motors_normalized=self._motors, mission_seq=out.mission_current,
             mission_total=out.mission_total,
-            mission_state=getattr(mavlink, "MISSION_STATE_" + out.mission_state.name))
+            mission_state=_MISSION_STATE[out.mission_state])
 
     def _attitude_reference(self, yaw_rad: float) -> tuple[float, float, float]:
         """The controller's roll/pitch setpoint where it has one (the cascaded baselines report

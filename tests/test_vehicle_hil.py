@@ -274,3 +274,38 @@ def test_control_rate_holds_on_a_sim_time_grid_with_the_true_dt(rate_hz, expecte
     assert dts == expected_dt_ms
     span = calls[-1][0] - calls[0][0]
     assert (len(calls) - 1) / span == pytest.approx(min(rate_hz, 250.0), rel=0.05)
+
+
+def test_frames_to_the_ground_are_pymavlinks_bytes():
+    """The vehicle frames with mqshared/hil_codec.py, not msg.pack(): every frame it sends the
+    ground while flying (telemetry, NAMED_VALUE_FLOAT U1..U4, texts, ACKs) is the bytes
+    pymavlink packs for the message it decodes to, with the same ids and sequence number."""
+    bench = HilBench()
+    frames = []
+    take = bench._take
+
+    def keep(box):
+        frames.extend(box.gcs)
+        take(box)
+
+    bench._take = keep
+    bench.step(50)
+    assert bench.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1) == mavlink.MAV_RESULT_ACCEPTED
+    assert bench.command(mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 2.0) == mavlink.MAV_RESULT_ACCEPTED
+    bench.step(300)
+    parser = mavlink.MAVLink(None, 0, 0)
+    kinds = set()
+    for data in frames:
+        (msg,) = parser.parse_buffer(data)
+        mav = mavlink.MAVLink(None, msg.get_srcSystem(), msg.get_srcComponent())
+        mav.seq = msg.get_seq()
+        assert msg.pack(mav) == data, msg.get_type()
+        kinds.add(msg.get_type())
+    assert {"NAMED_VALUE_FLOAT", "ATTITUDE", "GLOBAL_POSITION_INT", "SERVO_OUTPUT_RAW", "ATTITUDE_TARGET",
+            "HEARTBEAT", "STATUSTEXT", "COMMAND_ACK"} <= kinds
+    # U1..U4 every 20 ms of sim time: the controller's wrench, U1 about the weight in the climb
+    u = bench.sent("NAMED_VALUE_FLOAT")
+    assert [m.name for m in u[:4]] == ["U1", "U2", "U3", "U4"] and len(u) % 4 == 0
+    assert {m.time_boot_ms for m in u[4:8]} == {u[0].time_boot_ms + 20}
+    weight_n = bench.vehicle.airframe.mass_kg * bench.vehicle.airframe.gravity_m_s2
+    assert all(0.5 * weight_n < m.value < 2.5 * weight_n for m in u[::4])
