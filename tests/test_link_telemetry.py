@@ -131,6 +131,12 @@ def test_state_and_output_messages():
     assert built("extended_sys_state", s).landed_state == mavlink.MAV_LANDED_STATE_IN_AIR
     sv = built("servo_output_raw", s)
     assert [getattr(sv, f"servo{i}_raw") for i in range(1, 9)] == [1000, 1500, 2000, 2000, 1000, 1250, 0, 0]
+    # clipped to [0, 1] as min(1, max(0, u)) clips (NaN -> 0), rounded half to even
+    edge = (float("nan"), -0.0, float("inf"), float("-inf"), 1.0, 0.0005, 0.0015, 0.9994999, -3.0)
+    for us in (edge[:6], edge[3:]):
+        sv = telemetry.servo_output_raw(snap(motors_normalized=us))
+        assert [getattr(sv, f"servo{i}_raw") for i in range(1, 7)] == \
+            [1000 + round(1000 * min(1.0, max(0.0, u))) for u in us]
     b = built("battery_status", s)
     assert b.voltages[0] == 0xFFFF and b.battery_remaining == -1 and b.current_battery == -1
     mc = built("mission_current", s)
