@@ -27,9 +27,12 @@ from pymavlink.generator import mavcrc
 
 from mqshared.mavlink_ids import mavlink
 
-_HEADER = struct.Struct("<BBBBBBBHB")
+# The header after the magic byte (the part the CRC covers): length, incompat and
+# compat flags, seq, sysid, compid, 24-bit msgid.
+_HEADER = struct.Struct("<BBBBBBHB")
 _CRC = struct.Struct("<H")
 _MAGIC = mavlink.PROTOCOL_MARKER_V2
+_MAGIC_BYTE = bytes((_MAGIC,))
 _SIGNED = mavlink.MAVLINK_IFLAG_SIGNED
 _SIGNATURE_LEN = mavlink.MAVLINK_SIGNATURE_BLOCK_LEN
 
@@ -97,10 +100,9 @@ class Framer:
         mav = self.mav
         seq = mav.seq
         mav.seq = (seq + 1) % 256
-        header = _HEADER.pack(_MAGIC, len(payload), 0, 0, seq, mav.srcSystem, mav.srcComponent,
-                              kind.id_low, kind.id_high)
-        body = header[1:] + payload
-        return header[:1] + body + _CRC.pack(_crc16(body + kind.crc_extra))
+        body = _HEADER.pack(len(payload), 0, 0, seq, mav.srcSystem, mav.srcComponent,
+                            kind.id_low, kind.id_high) + payload
+        return _MAGIC_BYTE + body + _CRC.pack(_crc16(body + kind.crc_extra))
 
     def pack(self, msg) -> bytes:
         """Any pymavlink message object as ``msg.pack(mav)`` frames it, then the next
