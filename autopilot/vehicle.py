@@ -190,6 +190,9 @@ class Vehicle:
         armed = self._out is not None and self._out.armed
         self._last_answer = self._actuators.encode(MotorCommand(time_usec, self._motors, armed))
         answer(self._last_answer)
+        # The sim steps on that answer; the controller's learning for the next step
+        # (AT2FBC's adaptive laws) runs meanwhile instead of before it.
+        self.controller.adapt()
         if self._out is not None:
             self._after_step(time_usec, box, now_wall_s)
 

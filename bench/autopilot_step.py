@@ -4,7 +4,9 @@ Flies the Task 1 mission (configs/missions/task1_rectangle.yaml, autostart at 3 
 chosen estimator, AT2FBC) with the sim (sim.app.build_simulation, seed 1) and the
 vehicle (autopilot.vehicle.Vehicle) in ONE process: no sockets, but the same encoded
 HIL datagrams the link carries. Times, with time.perf_counter_ns, the vehicle's whole
-handling of one datagram (the autopilot step, telemetry included) and, inside it, the
+handling of one datagram (the autopilot step, telemetry included), the part of it
+before the HIL_ACTUATOR_CONTROLS answer exists (``answer``: what the sim waits for in
+lockstep; telemetry and AT2FBC's adaptive laws come after it) and, inside it, the
 controller's update(), the allocator's allocate(), the commander's update() (with the
 navigator) and the estimator's on_sensor(); the sim's share (sense, encode, advance)
 is shown beside. The plant runs between steps as in the pair, so the caches are as
@@ -79,9 +81,16 @@ def fly(steps: int, estimator: str) -> dict[str, float]:
     result = vehicle.commander.set_mission(load_mission(MISSION))
     if not result.ok:
         raise SystemExit(f"mission refused: {result.reason}")
-    acc: dict[str, list[int]] = {p: [] for p in PARTS + ("autopilot", "sim")}
+    acc: dict[str, list[int]] = {p: [] for p in PARTS + ("autopilot", "answer", "sim")}
     _timed(vehicle, acc)
     clock = time.perf_counter_ns
+    answers: list[bytes] = []
+    t1 = 0
+
+    def answer(data: bytes) -> None:
+        # As autopilot/app.py sends it: the moment the HIL_ACTUATOR_CONTROLS exists.
+        acc["answer"].append(clock() - t1)
+        answers.append(data)
     for _ in range(steps):
         t0 = clock()
         truth, reading, gps = sim.sense()
@@ -91,9 +100,9 @@ def fly(steps: int, estimator: str) -> dict[str, float]:
         parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
         datagram = b"".join(parts)
         t1 = clock()
-        box = vehicle.on_hil_datagram(datagram, time.monotonic())
+        vehicle.on_hil_datagram(datagram, time.monotonic(), answer)
         t2 = clock()
-        found, _ = split_actuator_controls(box.hil[0])
+        found, _ = split_actuator_controls(answers.pop())
         _, _, controls, mode = found[0]
         sim.advance(sim.command_from_controls(controls[:6], bool(mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
         acc["sim"].append(t1 - t0 + clock() - t2)
@@ -116,10 +125,10 @@ def main() -> int:
     for k in range(args.repeat):
         r = fly(args.steps, args.estimator)
         runs.append(r)
-        print(f"repeat {k + 1}: autopilot {r['autopilot']:6.1f} us  [" +
+        print(f"repeat {k + 1}: autopilot {r['autopilot']:6.1f} us (answer after {r['answer']:5.1f})  [" +
               "  ".join(f"{p} {r[p]:5.1f}" for p in PARTS) + f"]  sim {r['sim']:6.1f} us")
     print("median over repeats (min..max), us per call:")
-    for p in ("autopilot",) + PARTS + ("sim",):
+    for p in ("autopilot", "answer") + PARTS + ("sim",):
         vals = [r[p] for r in runs]
         print(f"  {p:14s} {statistics.median(vals):6.1f}  ({min(vals):.1f}..{max(vals):.1f})")
     print(f"autopilot_step_us={statistics.median(r['autopilot'] for r in runs):.1f}")

@@ -53,6 +53,29 @@ def test_switching_sigma_with_empty_balls_is_sigma_modification():
     assert paper.diagnostics()["theta_norm_psi"] > 0.01
 
 
+def test_adapt_after_the_answer_gives_the_same_flight_as_inline():
+    """The vehicle calls adapt() after answering the sim; update() runs it itself otherwise.
+    Either way the same outputs and the same learned state, bit for bit, retunes included."""
+    g = load_gains("at2fbc")
+    inline = make_controller("at2fbc", NOMINAL, g)
+    deferred = make_controller("at2fbc", NOMINAL, g)
+    a, b = [], []
+    for k in range(300):
+        if k == 150:                                  # a live retune between two steps
+            inline.set_gains(dataclasses.replace(g, gamma_theta=5.0))
+            deferred.set_gains(dataclasses.replace(g, gamma_theta=5.0))
+        a.append(inline.update(k * DT, DT, *moving(k)))
+        b.append(deferred.update(k * DT, DT, *moving(k)))
+        deferred.adapt()
+        deferred.adapt()                              # a second call has nothing left to do
+    assert a == b
+    assert inline.diagnostics() == deferred.diagnostics()
+    assert deferred.diagnostics()["theta_norm_z"] > 0.01          # it did learn
+    before = inline.diagnostics()["theta_norm_z"]
+    inline.update(300 * DT, DT, *moving(300))
+    assert inline.diagnostics()["theta_norm_z"] != before         # diagnostics include the last step
+
+
 def test_switching_sigma_leaks_only_outside_the_ball():
     g = dataclasses.replace(load_gains("at2fbc"), leakage=1, m0_z=10.0, m0_att=10.0, m0_psi=10.0,
                             gamma_theta=50.0, sigma_theta=0.01)

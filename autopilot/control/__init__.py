@@ -6,6 +6,8 @@ CONTROLLERS from the autopilot's NOMINAL airframe and a frozen gains dataclass
 controller has the same shape:
 
     update(t_s, dt_s, est: StateEstimate, ref: Reference) -> Wrench   # U1..U4 of Eq. (3)
+    adapt()                     # the last update()'s adaptive-law step (AT2FBC), off the
+                                # critical path; update() runs it itself if nobody did
     reset()                     # clears adaptive and integral state
     set_gains(gains)            # live retune (PARAM_SET), keeps adaptive state
     diagnostics() -> dict[str, float]
@@ -54,6 +56,7 @@ class Controller(Protocol):
     tilt_setpoint: bool
 
     def update(self, t_s: float, dt_s: float, est: StateEstimate, ref: Reference) -> Wrench: ...
+    def adapt(self) -> None: ...
     def reset(self) -> None: ...
     def set_gains(self, gains) -> None: ...
     def diagnostics(self) -> dict[str, float]: ...

@@ -151,11 +151,13 @@ class AT2FBC:
         self._theta = np.zeros((4, 25))
         self._col = np.zeros((4, 1))
         self._leak = np.zeros((4, 1))
+        self._pending = None
         self.set_gains(gains)
         self.reset()
 
     def set_gains(self, gains: AT2FBCGains) -> None:
         """Live retune; keeps theta_i and k_i2 (the fuzzy grid is rebuilt from the new scales)."""
+        self.adapt()                # the last step learns with the gains it was computed with
         self.gains = g = gains
         n = self.nominal
         sc = ((g.sc_z, g.sc_dz), (g.sc_att, g.sc_datt), (g.sc_att, g.sc_datt), (g.sc_psi, g.sc_dpsi))
@@ -184,6 +186,7 @@ class AT2FBC:
                    g.u1_min_g * self._mg, g.u1_max_g * self._mg)
 
     def reset(self) -> None:
+        self._pending = None
         self._theta[:] = 0.0
         k = self.gains.k2_init
         self._k2 = (k, k, k, k)
@@ -193,6 +196,8 @@ class AT2FBC:
     def update(self, t_s, dt_s, est, ref) -> Wrench:
         # Plain floats, locals and one fused fuzzy call: this runs at 250 Hz and every
         # numpy call or attribute lookup saved is ~0.1-0.5 us (bench/autopilot_step.py).
+        if self._pending is not None:
+            self.adapt()
         (cz, cpsi, c1t, c2t, c3t, c1p, c2p, c3p, lim_t, lim_p, rmax, eps, k1z, k1p, k1t, k1s,
          explicit, state_inputs, u1_lo, u1_hi) = self._k
         m, grav = self._m, self._g
@@ -288,8 +293,25 @@ class AT2FBC:
         u3 = iy * (-y3 - h3 - k1t * s_theta - k2t * tt)
         u4 = iz * (-y4 - h4 - k1s * s_psi - k2s * ts)
 
-        # Adaptive laws (32)-(33), forward Euler over this control period. The bank
-        # gives 2 alpha; halving the gain instead is exact (powers of 2 scale exactly).
+        # The adaptive laws (32)-(33) of this step change only the NEXT step's output:
+        # adapt() applies them, called by the vehicle once the actuator answer is out.
+        self._pending = (dt_s, s_z, s_phi, s_theta, s_psi, tz, tp, tt, ts, alpha2)
+        self._s = (s_z, s_phi, s_theta, s_psi)
+        self._y = (y1, y2, y3, y4)
+        return Wrench(u1, u2, u3, u4)
+
+    def adapt(self) -> None:
+        """The last update()'s step of the adaptive laws (32)-(33), forward Euler over its
+        control period. update() runs it first if nobody did, so calling it is optional;
+        the vehicle calls it after answering the sim, which takes it off the lockstep's
+        critical path (the same numbers either way)."""
+        pending = self._pending
+        if pending is None:
+            return
+        self._pending = None
+        dt_s, s_z, s_phi, s_theta, s_psi, tz, tp, tt, ts, alpha2 = pending
+        th = self._theta
+        # The bank gives 2 alpha; halving the gain instead is exact (powers of 2 scale exactly).
         col = self._col
         hg = 0.5 * (dt_s * self._gamma_theta)
         col[0, 0], col[1, 0], col[2, 0], col[3, 0] = hg * s_z, hg * s_phi, hg * s_theta, hg * s_psi
@@ -301,11 +323,9 @@ class AT2FBC:
         th += alpha2
         dk = 1.0 - dt_s * self._decay_k
         gk = dt_s * self._gamma_k
+        k2z, k2p, k2t, k2s = self._k2
         self._k2 = (k2z * dk + gk * s_z * tz, k2p * dk + gk * s_phi * tp,
                     k2t * dk + gk * s_theta * tt, k2s * dk + gk * s_psi * ts)
-        self._s = (s_z, s_phi, s_theta, s_psi)
-        self._y = (y1, y2, y3, y4)
-        return Wrench(u1, u2, u3, u4)
 
     def _switching_leak(self, th, dt_s: float) -> None:
         """Eq. (32)'s leak -sigma gamma theta_i as switching-sigma (Ioannou & Tsakalis 1986):
@@ -321,6 +341,7 @@ class AT2FBC:
         th *= leak
 
     def diagnostics(self) -> dict[str, float]:
+        self.adapt()                # report the state after the last step, learning included
         norms = np.sqrt((self._theta * self._theta).sum(axis=1)).tolist()
         out = {}
         for i, ch in enumerate(("z", "phi", "theta", "psi")):

@@ -113,6 +113,9 @@ class Backstepping:
         self._last = {"phi_d": phi_d, "theta_d": theta_d, "acc_f": acc_f, "acc_r": acc_r}
         return Wrench(u1, u2, u3, u4)
 
+    def adapt(self) -> None:
+        """Nothing to defer: this controller's integrators step inside update()."""
+
     def diagnostics(self) -> dict[str, float]:
         return dict(self._last)
 

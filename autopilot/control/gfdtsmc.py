@@ -158,6 +158,9 @@ class GFDTSMC:
             return -lim, False
         return x, True
 
+    def adapt(self) -> None:
+        """Nothing to defer: this controller's integrators step inside update()."""
+
     def diagnostics(self) -> dict[str, float]:
         names = ("z", "psi", "theta", "phi")
         out = {f"s_{a}": v for a, v in zip(names, self._s)}

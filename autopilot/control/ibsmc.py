@@ -105,6 +105,9 @@ class IBSMC:
                                          g.phi_att, g.chi_max_att))
         return Wrench(u1, u2, u3, u4)
 
+    def adapt(self) -> None:
+        """Nothing to defer: this controller's integrators step inside update()."""
+
     def diagnostics(self) -> dict[str, float]:
         names = ("f", "r", "d", "phi", "theta", "psi")
         out = {f"s_{a}": s for a, s in zip(names, self._s)}

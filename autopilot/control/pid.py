@@ -144,5 +144,8 @@ class CascadedPID:
                       "vi_d": self._vi[2], "ri_p": self._ri[0], "ri_q": self._ri[1], "ri_r": self._ri[2]}
         return Wrench(u1, u2, u3, u4)
 
+    def adapt(self) -> None:
+        """Nothing to defer: this controller's integrators step inside update()."""
+
     def diagnostics(self) -> dict[str, float]:
         return dict(self._last)
