@@ -5,9 +5,10 @@ Owns the run, in this order (every wait bounded, every child stopped):
 2. the autopilot, told to arm and start its mission at the exact sim time
    ``start_at_s`` (--autostart-at), so the flight never depends on how fast this
    process or the machine is;
-3. the mission upload over MAVLink, BEFORE the sim starts (nothing flies yet);
-4. the sim, with the scenario's faults and plant changes as its schedule on
-   absolute sim time, seed, noise, model, initial yaw and --duration;
+3. the sim, with the scenario's faults and plant changes as its schedule on
+   absolute sim time, seed, noise, model, initial yaw and --duration, started at
+   the same time but held (--start-on-stdin) until
+4. the mission upload over MAVLink is done: nothing flies before it;
 5. recording every datagram the vehicle sends into DIR/flight.tlog (raw, no
    parsing on the hot path) until the sim ends, then stopping the autopilot;
 6. the report: IAE and max error per axis over [start, start + duration_s]
@@ -67,11 +68,20 @@ def free_udp_ports(n: int) -> list[int]:
 class _Child:
     """A program of the pair, its output kept in DIR/<name>.log."""
 
-    def __init__(self, name: str, argv: list[str], out_dir: Path):
+    def __init__(self, name: str, argv: list[str], out_dir: Path, start_line: bool = False):
         self.name = name
         self.log_path = out_dir / f"{name}.log"
         self._log = open(self.log_path, "w")
-        self.proc = subprocess.Popen(argv, stdout=self._log, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL)
+        self.proc = subprocess.Popen(argv, stdout=self._log, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.PIPE if start_line else subprocess.DEVNULL)
+
+    def release(self) -> None:
+        """Send the start line a ``--start-on-stdin`` program waits for."""
+        try:
+            self.proc.stdin.write(b"start\n")
+            self.proc.stdin.close()
+        except OSError:                 # it died meanwhile: the run loop reports its log
+            pass
 
     def stop(self) -> None:
         if self.proc.poll() is None:
@@ -107,16 +117,20 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     sim = None
     conn = None
     try:
-        conn = Connection(f"udpin:{LOOPBACK}:{gcs}", tlog=tlog)
-        conn.start_heartbeat()
-        conn.wait_heartbeat(timeout_s=15.0)
-        upload(conn, items)
+        # The sim loads (imports, configs, plant) while the vehicle starts and takes the
+        # mission, and only then listens: nothing flies before the upload is done.
         sim = _Child("sim", [py, "-m", "sim", "--hil", f"{LOOPBACK}:{hil}", "--speedup", repr(opts.speedup),
                              "--seed", str(seed), "--noise", "on" if scn.noise else "off",
                              "--model", scn.model, "--faults", str(faults_path),
                              "--init-yaw", repr(scn.initial_yaw_rad),
                              "--duration", repr(scn.start_at_s + scn.flight_s),
-                             "--summary", str(out / "sim_summary.json")], out)
+                             "--summary", str(out / "sim_summary.json"), "--start-on-stdin"], out,
+                     start_line=True)
+        conn = Connection(f"udpin:{LOOPBACK}:{gcs}", tlog=tlog)
+        conn.start_heartbeat()
+        conn.wait_heartbeat(timeout_s=15.0)
+        upload(conn, items)
+        sim.release()
         deadline = time.monotonic() + opts.wall_limit_s
         while sim.proc.poll() is None:
             if time.monotonic() > deadline:

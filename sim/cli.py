@@ -2,7 +2,7 @@
 
     mq-sim [--airframe PATH] [--config PATH] [--hil HOST:PORT] [--speedup X] [--seed N]
            [--noise on|off] [--faults PATH] [--model rigid|paper] [--duration S]
-           [--init-pos N,E,D] [--init-yaw RAD]
+           [--init-pos N,E,D] [--init-yaw RAD] [--summary FILE] [--start-on-stdin]
     mq-sim feasibility [--airframe PATH] [--faults PATH | --loss 1=0.95,2=0.95,5=0.5]
     mq-sim selfcheck [--airframe PATH]
 
@@ -92,6 +92,9 @@ def _run_parser() -> _Parser:
     p.add_argument("--init-yaw", type=_finite, default=None, help="initial yaw (rad)")
     p.add_argument("--summary", default=None, metavar="FILE",
                    help="also write the run's summary (sim time, crash, real-time factor) as JSON")
+    p.add_argument("--start-on-stdin", action="store_true",
+                   help="load everything, then wait for one line on standard input before listening "
+                        "(for launchers that start the sim while they prepare the vehicle)")
     return p
 
 
@@ -103,6 +106,9 @@ def _run(argv: list[str]) -> int:
     sim = build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
                            args.init_pos, args.init_yaw)
     host, port = parse_endpoint(args.hil)
+    if args.start_on_stdin and not sys.stdin.readline():
+        print("mq-sim: standard input closed before the start line: not starting", file=sys.stderr)
+        return 1
     try:
         link = UdpLink(bind=(host, port), system_id=SYSTEM_ID, component_id=SIM_COMPONENT)
     except OSError as exc:

@@ -125,3 +125,28 @@ def test_sigterm_while_waiting_for_the_autopilot_ends_with_the_summary():
             proc.kill()
     assert proc.returncode == 0 and err == ""
     assert out.strip().splitlines()[-1].startswith("sim: done at t=0.000 s sim, 0 steps")
+
+
+@pytest.mark.timeout(60)
+def test_start_on_stdin_holds_the_link_until_the_line_and_refuses_a_closed_input():
+    """mq-scenario starts the sim early and releases it after the upload: before the line the
+    sim does not listen (nothing can start the lockstep); EOF instead of a line is no start."""
+    port = free_port()
+    argv = [sys.executable, "-m", "sim", "--hil", f"127.0.0.1:{port}", "--start-on-stdin"]
+    proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        time.sleep(1.0)
+        probe = UdpLink(bind=("127.0.0.1", port))      # the port is still free: nobody listens yet
+        probe.close()
+        proc.stdin.write("start\n")
+        proc.stdin.flush()
+        assert "waiting for an autopilot HEARTBEAT" in proc.stdout.readline()
+        proc.send_signal(signal.SIGTERM)
+        proc.communicate(timeout=10)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 0
+    closed = subprocess.run(argv, stdin=subprocess.DEVNULL, capture_output=True, text=True, timeout=30)
+    assert closed.returncode == 1
+    assert closed.stderr.strip() == "mq-sim: standard input closed before the start line: not starting"
