@@ -107,8 +107,9 @@ class TlogReader:
 
     def __iter__(self) -> Iterator[tuple[int, object]]:
         data, i, n = self._data, 0, len(self._data)
-        parser = mavlink.MAVLink(None)
-        parser.robust_parsing = True
+        # Each record holds one whole frame: decode() it directly (CRC checked), at
+        # about half the cost of feeding parse_buffer() byte by byte.
+        decode = mavlink.MAVLink(None).decode
         while i + _STAMP.size < n:
             length = _frame_length(data, i + _STAMP.size)
             end = i + _STAMP.size + (length or 0)
@@ -117,15 +118,13 @@ class TlogReader:
                 self.bad_frames += 1
                 i += 1
                 continue
-            stamp = _STAMP.unpack_from(data, i)[0]
-            msgs = parser.parse_buffer(data[i + _STAMP.size:end]) or []
-            good = [m for m in msgs if m.get_type() != "BAD_DATA"]
-            if not good:
+            try:
+                msg = decode(bytearray(data[i + _STAMP.size:end]))
+            except mavlink.MAVError:
                 self.bad_frames += 1
                 i += 1
                 continue
-            for msg in good:
-                yield stamp, msg
+            yield _STAMP.unpack_from(data, i)[0], msg
             i = end
 
 
