@@ -109,8 +109,9 @@ def estimate_from_truth(tr) -> StateEstimate:
 def fly(controller: str = "at2fbc", reference=task1_reference, t_end_s: float = 30.0,
         model: str = "rigid", faults=(), start_p_W_m=(0.0, 0.0, 0.0), start_yaw_rad: float = 0.0,
         gains=None, ctrl_hz: float = 250.0, physics_dt_s: float = 0.001,
-        allocator_config: AllocatorConfig | None = None) -> Flight:
-    """Fly ``controller`` (a name) from rest at ``start_p_W_m`` (airborne, trimmed, iff z < 0)."""
+        allocator_config: AllocatorConfig | None = None, estimate=estimate_from_truth) -> Flight:
+    """Fly ``controller`` (a name) from rest at ``start_p_W_m`` (airborne, trimmed, iff z < 0);
+    ``estimate(truth) -> StateEstimate`` is what the controller sees (default: exact truth)."""
     nominal = load_airframe(NOMINAL_AIRFRAME)
     ctl = make_controller(controller, nominal, gains)
     alloc = Allocator(nominal, allocator_config)
@@ -130,7 +131,7 @@ def fly(controller: str = "at2fbc", reference=task1_reference, t_end_s: float = 
             _, motor, beta = pending.pop(0)
             plant.set_loss(motor, beta)
         tr = plant.truth()
-        est = estimate_from_truth(tr)
+        est = estimate(tr)
         ref = reference(t)
         u = ctl.update(t, dt, est, ref)
         cmd = alloc.allocate(u).w_cmd_rad_s
