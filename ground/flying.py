@@ -14,7 +14,7 @@ and whenever the item changes; the vehicle's STATUSTEXTs are passed on.
 
 Reusable by the scenario runner: ``fly(conn, items, ...) -> FlightResult``;
 ``on_start(t_s)`` is called once the vehicle reports AUTO.MISSION, with the sim
-time of its latest telemetry (e.g. to schedule faults relative to the start).
+time at which it accepted the mode change (e.g. to schedule faults relative to the start).
 Must not: print directly (``say`` is the caller's choice).
 """
 from __future__ import annotations
@@ -54,7 +54,8 @@ def fly(conn: Connection, items, timeout_s: float = 600.0,
         action.arm(conn)
         say("armed")
         action.start_mission(conn)
-        start_sim_s = tracker.sim_time_s
+        # When the vehicle accepted the mode change, not when a (1 Hz) HEARTBEAT confirmed it.
+        start_sim_s = tracker.accepted_at_s.get(mavlink.MAV_CMD_DO_SET_MODE, tracker.sim_time_s)
         say("mission started" + (f" at sim t={start_sim_s:.3f} s" if start_sim_s is not None else ""))
         tracker.msgs.pop("MISSION_CURRENT", None)     # progress only from now on
         if on_start is not None:

@@ -40,6 +40,7 @@ class Tracker:
         self.texts: list[str] = []
         self.armed_seen = False
         self.sim_time_s: float | None = None
+        self.accepted_at_s: dict[int, float | None] = {}   # command -> sim time of its ACCEPTED ack
         self._assembler = TextAssembler()
 
     def feed(self, msg) -> None:
@@ -63,6 +64,8 @@ class Tracker:
             self.armed_seen = True
         elif kind == "MISSION_ITEM_REACHED":
             self.reached.append(msg.seq)
+        elif kind == "COMMAND_ACK" and msg.result == mavlink.MAV_RESULT_ACCEPTED:
+            self.accepted_at_s[msg.command] = self.sim_time_s
         elif kind == "STATUSTEXT" and (text := self._assembler.feed(msg)) is not None:
             self.texts.append(text)
 
