@@ -24,6 +24,11 @@ PEER_TIMEOUT_S = 30.0
 _TICK_S = 0.02           # wall-time housekeeping period (protocol retries, link health)
 SPIN_S = 0.0005
 DATAGRAM_MAX = 1400      # bytes
+# Ground frames wait (wall time) to fill a datagram: in lockstep flat out one step's
+# telemetry is ~100 bytes every ~0.3 ms, and a datagram per step would wake every
+# listener thousands of times a second on the same two cores the pair runs on.
+GCS_HOLD_S = 0.01
+GCS_FILL = 1000          # bytes: send once this much is waiting
 
 
 def _datagrams(frames: list[bytes]) -> list[bytes]:
@@ -64,6 +69,9 @@ class AutopilotApp:
             raise LinkError(f"cannot listen on {gcs_listen[0]}:{gcs_listen[1]}: {exc.strerror or exc}") from None
         self.gcs_default = gcs
         self.peers: dict[tuple[str, int], float] = {}
+        self._gcs_pending: list[bytes] = []
+        self._gcs_pending_bytes = 0
+        self._gcs_due = 0.0            # wall time by which the pending frames go out
         self.stop_requested = False
 
     def _say(self, lines) -> None:
@@ -74,13 +82,22 @@ class AutopilotApp:
         for data in box.hil:
             self.hil.send_bytes(data)
         if box.gcs:
-            peers = [self.gcs_default] + [p for p, seen in self.peers.items()
-                                          if now - seen < PEER_TIMEOUT_S and p != self.gcs_default]
-            for data in _datagrams(box.gcs):
-                for peer in peers:
-                    self.gcs.send_to(data, peer)
+            if not self._gcs_pending:
+                self._gcs_due = now + GCS_HOLD_S
+            self._gcs_pending += box.gcs
+            self._gcs_pending_bytes += sum(map(len, box.gcs))
+        if self._gcs_pending and (self._gcs_pending_bytes >= GCS_FILL or now >= self._gcs_due):
+            self._send_gcs(now)
         if box.log:
             self._say(box.log)
+
+    def _send_gcs(self, now: float) -> None:
+        peers = [self.gcs_default] + [p for p, seen in self.peers.items()
+                                      if now - seen < PEER_TIMEOUT_S and p != self.gcs_default]
+        for data in _datagrams(self._gcs_pending):
+            for peer in peers:
+                self.gcs.send_to(data, peer)
+        self._gcs_pending, self._gcs_pending_bytes = [], 0
 
     def run(self) -> int:
         vehicle, hil, gcs = self.vehicle, self.hil, self.gcs
@@ -99,7 +116,8 @@ class AutopilotApp:
             if hil.spin_until_readable(SPIN_S):
                 ready = (hil,) + tuple(select.select((gcs,), (), (), 0.0)[0])
             else:
-                ready, _, _ = select.select(socks, (), (), _TICK_S)
+                timeout = _TICK_S if not self._gcs_pending else max(0.0, self._gcs_due - time.monotonic())
+                ready, _, _ = select.select(socks, (), (), min(timeout, _TICK_S))
             now = time.monotonic()
             if hil in ready:
                 for data, _ in hil.recv_datagrams(0.0):
@@ -111,6 +129,10 @@ class AutopilotApp:
             if now >= next_tick:
                 next_tick = now + _TICK_S
                 self._flush(vehicle.on_wall_tick(now), now)
+            elif self._gcs_pending and now >= self._gcs_due:
+                self._send_gcs(now)
+        if self._gcs_pending:
+            self._send_gcs(time.monotonic())
         self._say([f"stopped at sim time {vehicle.sim_time_s:.3f} s"])
         return 0
 
