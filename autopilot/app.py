@@ -113,15 +113,16 @@ class AutopilotApp:
         while not self.stop_requested:
             # Lockstep: the next HIL_SENSOR comes within tens of us of our answer;
             # poll for it briefly before sleeping (UdpLink.spin_until_readable).
-            if hil.spin_until_readable(SPIN_S):
-                ready = (hil,) + tuple(select.select((gcs,), (), (), 0.0)[0])
-            else:
+            spun = hil.spin_until_readable(SPIN_S)
+            if not spun:
                 timeout = _TICK_S if not self._gcs_pending else max(0.0, self._gcs_due - time.monotonic())
                 ready, _, _ = select.select(socks, (), (), min(timeout, _TICK_S))
             now = time.monotonic()
-            if hil in ready:
+            if spun or hil in ready:
                 for data, _ in hil.recv_datagrams(0.0):
                     self._flush(vehicle.on_hil_datagram(data, now, send_answer), now)
+            if spun:         # the ground link is polled after the answer, not before it
+                ready = select.select((gcs,), (), (), 0.0)[0]
             if gcs in ready:
                 for data, addr in gcs.recv_datagrams(0.0):
                     self.peers[addr] = now
