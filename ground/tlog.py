@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 from typing import Iterator
 
+from mqshared.hil_codec import Decoder
 from mqshared.mavlink_ids import mavlink
 
 _STAMP = struct.Struct(">Q")
@@ -107,9 +108,9 @@ class TlogReader:
 
     def __iter__(self) -> Iterator[tuple[int, object]]:
         data, i, n = self._data, 0, len(self._data)
-        # Each record holds one whole frame: decode() it directly (CRC checked), at
-        # about half the cost of feeding parse_buffer() byte by byte.
-        decode = mavlink.MAVLink(None).decode
+        # Each record holds one whole frame: decode it directly (CRC checked), at about
+        # a sixth of the cost of feeding pymavlink's parse_buffer() byte by byte.
+        decode = Decoder()
         while i + _STAMP.size < n:
             length = _frame_length(data, i + _STAMP.size)
             end = i + _STAMP.size + (length or 0)
@@ -119,7 +120,7 @@ class TlogReader:
                 i += 1
                 continue
             try:
-                msg = decode(bytearray(data[i + _STAMP.size:end]))
+                msg = decode(data[i + _STAMP.size:end])
             except mavlink.MAVError:
                 self.bad_frames += 1
                 i += 1

@@ -4,7 +4,9 @@ Owns: the wire layout of HIL_SENSOR, HIL_GPS, HIL_STATE_QUATERNION and
 HIL_ACTUATOR_CONTROLS (ids, crc_extra and field order taken from pymavlink's
 generated classes), ``Framer.frame`` (one frame from a packed payload),
 ``Framer.pack`` (any pymavlink message object, as ``msg.pack(mav)``: the
-autopilot's telemetry, several frames per step) and ``split`` (pick those
+autopilot's telemetry, several frames per step), ``Decoder`` (its inverse for
+whole frames, as ``MAVLink.decode``: the ground station's flight logs) and
+``split`` (pick those
 messages out of a datagram as plain tuples, everything else left for
 pymavlink). Both ends of the lockstep link use it: the sim to frame sensors and
 read actuator controls, the autopilot the other way round. They exist for speed
@@ -149,3 +151,62 @@ def split(data: bytes, kinds: dict[int, Kind]) -> tuple[list[tuple[int, tuple, b
             rest.append(data[i:end])
         i = end
     return found, b"".join(rest)
+
+
+class Decoder:
+    """One whole frame -> the pymavlink message object ``MAVLink.decode`` makes of it.
+
+    For an unsigned MAVLink 2 frame of a known message the object is built here (same
+    class, fields, header, buffers) at about a third of pymavlink's cost: a flight log
+    holds tens of thousands of frames. MAVLink 1, signed and unknown frames go to
+    pymavlink's own decode. A bad length or CRC raises mavlink.MAVError, as it does.
+    """
+
+    def __init__(self):
+        self._mav = mavlink.MAVLink(None)
+        self._plans: dict[int, tuple] = {}
+
+    def __call__(self, frame: bytes):
+        if len(frame) < 12 or frame[0] != _MAGIC or frame[2] != 0:
+            return self._mav.decode(bytearray(frame))
+        mlen, incompat, compat, seq, sysid, compid, id_low, id_high = _HEADER.unpack_from(frame, 1)
+        msg_id = id_low | id_high << 16
+        plan = self._plans.get(msg_id)
+        if plan is None:
+            cls = mavlink.mavlink_map.get(msg_id)
+            if cls is None:
+                return self._mav.decode(bytearray(frame))
+            plan = self._plans[msg_id] = _decode_plan(cls)
+        cls, crc_extra, unpacker, fields_of = plan
+        if mlen != len(frame) - 12:
+            raise mavlink.MAVError(f"invalid MAVLink message length: got {len(frame) - 12}, expected {mlen}")
+        crc = _CRC.unpack_from(frame, 10 + mlen)[0]
+        if _crc16(frame[1:10 + mlen] + crc_extra) != crc:
+            raise mavlink.MAVError(f"invalid MAVLink CRC in msgID {msg_id}")
+        size = unpacker.size
+        payload = frame[10:10 + mlen]
+        values = unpacker.unpack(payload + bytes(size - mlen) if mlen < size else payload[:size])
+        msg = cls(*fields_of(values))
+        buf = bytearray(frame)
+        msg._msgbuf, msg._payload, msg._crc = buf, buf[6:-2], crc     # as pymavlink sets them
+        msg._header = mavlink.MAVLink_header(msg_id, incompat, compat, mlen, seq, sysid, compid)
+        return msg
+
+
+def _decode_plan(cls) -> tuple:
+    """How MAVLink.decode turns ``cls``'s unpacked wire tuple into constructor arguments:
+    fields from wire order back to declaration order, arrays as lists, strings cut at
+    their trailing NULs."""
+    starts = [sum(cls.lengths[:order]) for order in range(len(cls.lengths))]
+    picks = []
+    for order, ftype in zip(cls.orders, cls.fieldtypes):
+        char = ftype == "char"          # one bytes element on the wire, whatever its length
+        picks.append((starts[order], 1 if char else cls.lengths[order], char))
+    if all(n == 1 and not char for _, n, char in picks):
+        index = tuple(start for start, _, _ in picks)
+        return cls, bytes((cls.crc_extra,)), cls.unpacker, lambda t: [t[i] for i in index]
+
+    def fields_of(t):
+        return [t[s].rstrip(b"\x00") if char else t[s] if n == 1 else list(t[s:s + n])
+                for s, n, char in picks]
+    return cls, bytes((cls.crc_extra,)), cls.unpacker, fields_of

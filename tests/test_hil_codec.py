@@ -55,3 +55,40 @@ def test_framer_pack_is_pymavlinks_pack(cls):
         ref.seq = (ref.seq + 1) % 256
         assert framer.pack(msg) == expected
         assert ours.seq == ref.seq
+
+
+def _same(a, b) -> bool:
+    """Equal, NaN equal to NaN, objects compared by their attributes."""
+    if isinstance(a, float) and isinstance(b, float):
+        return a == b or (a != a and b != b)
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return type(a) is type(b) and len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if hasattr(a, "__dict__") and not isinstance(a, type):
+        return type(a) is type(b) and _same(sorted(vars(a).items()), sorted(vars(b).items()))
+    return a == b
+
+
+@pytest.mark.parametrize("cls", MESSAGE_CLASSES, ids=lambda c: c.msgname)
+def test_decoder_builds_what_pymavlinks_decode_builds(cls):
+    """Every message of the dialect, random fields: hil_codec.Decoder gives the same object as
+    MAVLink.decode (class, fields, header, buffers), and refuses a corrupted frame as it does."""
+    rng = random.Random(cls.id + 7)
+    mav = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    ours, ref = hil_codec.Decoder(), mavlink.MAVLink(None)
+    for _ in range(5):
+        frame = _random_message(cls, rng).pack(mav)
+        assert _same(ours(frame), ref.decode(bytearray(frame)))
+        bad = bytearray(frame)
+        bad[-3] ^= 0x55                                  # payload (or header) byte flipped: CRC fails
+        with pytest.raises(mavlink.MAVError):
+            ours(bytes(bad))
+
+
+def test_decoder_hands_mavlink1_and_unknown_ids_to_pymavlink():
+    v1 = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    frame = mavlink.MAVLink_heartbeat_message(2, 3, 4, 5, 6, 3).pack(v1, force_mavlink1=True)
+    msg = hil_codec.Decoder()(frame)
+    assert msg.get_type() == "HEARTBEAT" and msg.custom_mode == 5
+    unknown = bytearray(mavlink.MAVLink_heartbeat_message(2, 3, 4, 5, 6, 3).pack(v1))
+    unknown[7:10] = (0xFFFFF0).to_bytes(3, "little")       # an id the dialect does not have
+    assert hil_codec.Decoder()(bytes(unknown)).get_type() == "UNKNOWN_16777200"
