@@ -6,9 +6,8 @@ generated classes), ``Framer.frame`` (one frame from a packed payload),
 ``Framer.pack`` (any pymavlink message object, as ``msg.pack(mav)``: the
 autopilot's telemetry, several frames per step), ``Decoder`` (its inverse for
 whole frames, as ``MAVLink.decode``: the ground station's flight logs) and
-``split`` (pick those
-messages out of a datagram as plain tuples, everything else left for
-pymavlink). Both ends of the lockstep link use it: the sim to frame sensors and
+``split`` (pick those messages out of a datagram as plain tuples, everything
+else left for pymavlink). Both ends of the lockstep link use it: the sim to frame sensors and
 read actuator controls, the autopilot the other way round. They exist for speed
 only: pymavlink's generic pack/parse costs several times more, and these run
 250 times per sim second on each side. The bytes are identical to pymavlink's
