@@ -189,17 +189,27 @@ def _faults(plt, log: FlightLog, faults, out, written) -> None:
     _save(plt, fig, out / "faults.png", written)
 
 
+def default_labels(paths: list[Path]) -> list[str]:
+    """Legend names: the file stems, or with their folder where stems repeat
+    (mq-scenario table writes <scenario>/<controller>/flight.tlog), else the paths."""
+    for name in (lambda p: p.stem, lambda p: f"{p.parent.name}/{p.stem}", str):
+        labels = [name(p) for p in paths]
+        if len(set(labels)) == len(labels):
+            return labels
+    return labels
+
+
 def plot(tlogs, out_dir, labels=None, faults=None) -> list[Path]:
     """Draw the figure set from ``tlogs`` into ``out_dir``; return the files written.
 
-    ``labels`` name the logs in legends (default: the file stems). ``faults`` is an
+    ``labels`` name the logs in legends (default: default_labels). ``faults`` is an
     optional iterable of (t_s sim time, motor 1..6, beta) for the fault timeline of
     the first log, used instead of its recorded SIM_MOTn_LOSS values.
     """
     paths = [Path(p) for p in tlogs]
     if not paths:
         raise ValueError("plot: no log given")
-    labels = list(labels) if labels is not None else [p.stem for p in paths]
+    labels = list(labels) if labels is not None else default_labels(paths)
     if len(labels) != len(paths):
         raise ValueError(f"plot: {len(labels)} labels for {len(paths)} logs")
     logs = [extract(read_tlog(p)) for p in paths]

@@ -97,3 +97,14 @@ def test_without_matplotlib_the_cli_says_install_the_plot_extra(tmp_path, capsys
     assert main(["plot", str(a), "--out", str(tmp_path / "f")]) == 1
     err = capsys.readouterr().err.strip()
     assert err == "mq-gcs: matplotlib is not installed: install the plot extra (pip install -e '.[plot]')"
+
+
+def test_default_legend_names_tell_same_named_logs_apart():
+    from pathlib import Path
+
+    from ground.plot import default_labels
+    assert default_labels([Path("runs/a.tlog"), Path("runs/b.tlog")]) == ["a", "b"]
+    assert default_labels([Path("t/at2fbc/flight.tlog"), Path("t/bc/flight.tlog")]) == \
+        ["at2fbc/flight", "bc/flight"]
+    assert default_labels([Path("x/at2fbc/flight.tlog"), Path("y/at2fbc/flight.tlog")]) == \
+        ["x/at2fbc/flight.tlog", "y/at2fbc/flight.tlog"]
