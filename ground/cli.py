@@ -138,7 +138,8 @@ def build_parser() -> argparse.ArgumentParser:
     s = sub.add_parser("plot", help="the paper's figures from one or several logs (offline)")
     s.add_argument("files", nargs="+", metavar="FILE.tlog")
     s.add_argument("--out", default="figures", metavar="DIR")
-    s.add_argument("--labels", metavar="A,B,...", help="legend names, one per log (default: file names, with their folder where they repeat)")
+    s.add_argument("--labels", metavar="A,B,...",
+                   help="legend names, one per log (default: file names, with their folder where they repeat)")
     s.set_defaults(func=commands.plot, offline=True)
     return p
 
