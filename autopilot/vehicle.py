@@ -50,7 +50,7 @@ from autopilot.link.snapshot import VehicleSnapshot
 from autopilot.settings import VehicleSettings
 from autopilot.topics import FlightMode, MotorCommand
 from autopilot.tuning import vehicle_params
-from mqshared.hil_codec import Framer, Kind
+from mqshared.hil_codec import Framer
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.udp_link import parse_datagram
 
@@ -61,7 +61,6 @@ _SIM_CALL_S = 0.05              # ... while no sensor data comes (the sim may be
 _GCS_STATUS_FLOOR_S = 1.5       # longest wall-time gap between HEARTBEATs to the ground
 _U_INTERVAL_US = 20_000         # NAMED_VALUE_FLOAT U1..U4 (Fig. 9) at 50 Hz sim time
 _U_NAMES = (b"U1", b"U2", b"U3", b"U4")
-_NAMED_VALUE_FLOAT = Kind(mavlink.MAVLink_named_value_float_message)
 # MISSION_CURRENT.mission_state of each MissionState, looked up once (needed every step)
 _MISSION_STATE = {st: getattr(mavlink, "MISSION_STATE_" + st.name) for st in MissionState}
 _ZERO6 = (0.0,) * 6
@@ -100,8 +99,7 @@ class Vehicle:
         # its own frames (MAVLink's per-link sequence, used by ground tools to count loss):
         # pack through these, never msg.pack(mav) directly. Framer.pack gives pymavlink's
         # bytes at less than half its cost (telemetry is several messages per step).
-        self._gcs_framer = Framer(self._gcs_mav)
-        self._gcs = self._gcs_framer.pack
+        self._gcs = Framer(self._gcs_mav).pack
         self._hil = Framer(self._hil_mav).pack
         rotors = s.airframe.rotors
         self._thrust_max_n = sum(k * w * w for k, w in zip(rotors.thrust_coeff_n_s2, rotors.speed_max_rad_s))
@@ -267,11 +265,8 @@ class Vehicle:
             self._next_u_us = time_usec + _U_INTERVAL_US
             w = self._wrench
             ms = time_usec // 1000
-            # Framed from the fields (no message objects: four frames every 5th step), the
-            # payload MAVLink_named_value_float_message(ms, name, value).pack() would frame.
-            frame, payload = self._gcs_framer.frame, _NAMED_VALUE_FLOAT.struct.pack
             for name, value in zip(_U_NAMES, (w.thrust_n, w.roll_nm, w.pitch_nm, w.yaw_nm)):
-                box.gcs.append(frame(_NAMED_VALUE_FLOAT, payload(ms, value, name)))
+                box.gcs.append(self._gcs(mavlink.MAVLink_named_value_float_message(ms, name, value)))
 
     def _snapshot(self, time_usec: int) -> VehicleSnapshot:
         out, est = self._out, self._estimate
