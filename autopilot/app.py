@@ -86,10 +86,13 @@ class AutopilotApp:
                 self._gcs_due = now + GCS_HOLD_S
             self._gcs_pending += box.gcs
             self._gcs_pending_bytes += sum(map(len, box.gcs))
-        if self._gcs_pending and (self._gcs_pending_bytes >= GCS_FILL or now >= self._gcs_due):
-            self._send_gcs(now)
+        self._send_gcs_when_due(now)
         if box.log:
             self._say(box.log)
+
+    def _send_gcs_when_due(self, now: float) -> None:
+        if self._gcs_pending and (self._gcs_pending_bytes >= GCS_FILL or now >= self._gcs_due):
+            self._send_gcs(now)
 
     def _send_gcs(self, now: float) -> None:
         peers = [self.gcs_default] + [p for p, seen in self.peers.items()
@@ -115,8 +118,10 @@ class AutopilotApp:
             # poll for it briefly before sleeping (UdpLink.spin_until_readable).
             spun = hil.spin_until_readable(SPIN_S)
             if not spun:
-                timeout = _TICK_S if not self._gcs_pending else max(0.0, self._gcs_due - time.monotonic())
-                ready, _, _ = select.select(socks, (), (), min(timeout, _TICK_S))
+                timeout = _TICK_S
+                if self._gcs_pending:
+                    timeout = min(timeout, max(0.0, self._gcs_due - time.monotonic()))
+                ready, _, _ = select.select(socks, (), (), timeout)
             now = time.monotonic()
             if spun or hil in ready:
                 for data, _ in hil.recv_datagrams(0.0):
@@ -130,8 +135,7 @@ class AutopilotApp:
             if now >= next_tick:
                 next_tick = now + _TICK_S
                 self._flush(vehicle.on_wall_tick(now), now)
-            elif self._gcs_pending and now >= self._gcs_due:
-                self._send_gcs(now)
+            self._send_gcs_when_due(now)      # a hold may end with no new frames
         if self._gcs_pending:
             self._send_gcs(time.monotonic())
         self._say([f"stopped at sim time {vehicle.sim_time_s:.3f} s"])
