@@ -109,7 +109,7 @@ class TlogReader:
     def __iter__(self) -> Iterator[tuple[int, object]]:
         data, i, n = self._data, 0, len(self._data)
         # Each record holds one whole frame: decode it directly (CRC checked), at about
-        # a sixth of the cost of feeding pymavlink's parse_buffer() byte by byte.
+        # a third of the cost of pymavlink's parse_buffer() (7-10 against 22-25 us a frame).
         decode = Decoder()
         while i + _STAMP.size < n:
             length = _frame_length(data, i + _STAMP.size)

@@ -7,10 +7,10 @@ generated classes), ``Framer.frame`` (one frame from a packed payload),
 autopilot's telemetry, several frames per step), ``Decoder`` (its inverse for
 whole frames, as ``MAVLink.decode``: the ground station's flight logs) and
 ``split`` (pick those messages out of a datagram as plain tuples, everything
-else left for pymavlink). Both ends of the lockstep link use it: the sim to frame sensors and
-read actuator controls, the autopilot the other way round. They exist for speed
-only: pymavlink's generic pack/parse costs several times more, and these run
-250 times per sim second on each side. The bytes are identical to pymavlink's
+else left for pymavlink). Both ends of the lockstep link use it: the sim to
+frame sensors and read actuator controls, the autopilot the other way round.
+They exist for speed only: pymavlink's generic pack/parse costs several times
+more, and these run 250 times per sim second on each side. The bytes are identical to pymavlink's
 (tests/test_sim_codec.py, tests/test_hil_codec.py).
 
 MAVLink 2 frame (mavlink-devguide, "Serialization"): 0xFD, payload length,
@@ -156,8 +156,8 @@ class Decoder:
     """One whole frame -> the pymavlink message object ``MAVLink.decode`` makes of it.
 
     For an unsigned MAVLink 2 frame of a known message the object is built here (same
-    class, fields, header, buffers) at about a third of pymavlink's cost: a flight log
-    holds tens of thousands of frames. MAVLink 1, signed and unknown frames go to
+    class, fields, header, buffers) at about two thirds of its cost (7-10 against
+    12-16 us a frame; parse_buffer takes 22-25): a flight log holds tens of thousands. MAVLink 1, signed and unknown frames go to
     pymavlink's own decode. A bad length or CRC raises mavlink.MAVError, as it does.
     """
 
