@@ -10,8 +10,8 @@ whole frames, as ``MAVLink.decode``: the ground station's flight logs) and
 else left for pymavlink). Both ends of the lockstep link use it: the sim to
 frame sensors and read actuator controls, the autopilot the other way round.
 They exist for speed only: pymavlink's generic pack/parse costs several times
-more, and these run 250 times per sim second on each side. The bytes are identical to pymavlink's
-(tests/test_sim_codec.py, tests/test_hil_codec.py).
+more, and these run 250 times per sim second on each side. The bytes are
+identical to pymavlink's (tests/test_sim_codec.py, tests/test_hil_codec.py).
 
 MAVLink 2 frame (mavlink-devguide, "Serialization"): 0xFD, payload length,
 incompat flags, compat flags, seq, sysid, compid, 24-bit msgid, payload with
