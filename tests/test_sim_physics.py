@@ -95,6 +95,31 @@ def test_effectiveness_matrix_is_eq5_literally():
     assert np.allclose(effectiveness_matrix(AF, beta), expected, rtol=1e-14, atol=0)
 
 
+def test_rotor_wrench_is_the_effectiveness_matrix_and_its_expansion_is_exact():
+    from sim.physics.rotors import RotorModel
+    beta = (0.95, 0.95, 0.0, 0.2, 0.5, 0.0)
+    rotors = RotorModel(AF, SPIN_SIGN_PHYSICAL)
+    rotors.set_losses(beta)
+    B = np.array(effectiveness_matrix(AF, beta))
+    rng = np.random.default_rng(7)
+    for _ in range(20):
+        w = rng.uniform(0.0, 1500.0, 6)
+        got = rotors.wrench(tuple(w * w), tuple(w))
+        h_z = AF.rotor_inertia_kg_m2 * float(np.dot(SPIN_SIGN_PHYSICAL, w))
+        assert np.allclose(got, [*(B @ (w * w)), h_z], rtol=1e-13, atol=1e-18)
+        # W = c + d E: the three wrenches are those of c^2, 2 c d and d^2, to the bit,
+        # and A + B E + C E^2 is the wrench of W at any E
+        c, d = tuple(rng.uniform(0.0, 1500.0, 6)), tuple(rng.uniform(-500.0, 500.0, 6))
+        a, b, cc = rotors.wrench_expansion(c, d)
+        assert a == rotors.wrench([x * x for x in c], c)
+        assert b == rotors.wrench([2.0 * x * y for x, y in zip(c, d)], d)
+        assert cc == rotors.wrench([y * y for y in d], (0.0,) * 6)
+        e = 0.37
+        we = [x + y * e for x, y in zip(c, d)]
+        direct = rotors.wrench([x * x for x in we], we)
+        assert np.allclose([p + q * e + r * e * e for p, q, r in zip(a, b, cc)], direct, rtol=1e-12, atol=1e-15)
+
+
 def test_losing_rotors_1_and_3_zeroes_the_roll_row():
     B = np.array(effectiveness_matrix(AF, (1.0, 0.0, 1.0, 0.0, 0.0, 0.0)))
     assert np.all(B[1] == 0.0)

@@ -189,13 +189,8 @@ class Plant:
         self._cmd = cmd = tuple(
             0.0 if not w > 0.0 else (m if w > m else float(w)) for w, m in zip(raw, self._w_max))
         self._d = d = tuple(w - c for w, c in zip(w_now, cmd))
-        wrench = self._rotors.wrench
-        basis = (
-            self._normalize(wrench([c * c for c in cmd], cmd)),
-            self._normalize(wrench([2.0 * c * x for c, x in zip(cmd, d)], d)),
-            self._normalize(wrench([x * x for x in d], (0.0,) * N_ROTORS)),
-        )
-        self._basis = basis[0] + basis[1] + basis[2]
+        a, b, c = self._rotors.wrench_expansion(cmd, d)
+        self._basis = self._normalize(a) + self._normalize(b) + self._normalize(c)
         self._e = 1.0
         self._s0 = self._stage(1.0)
 

@@ -90,6 +90,20 @@ class RotorModel:
     def set_losses(self, losses) -> None:
         self.losses = tuple(float(b) for b in losses)
         self.rows = effectiveness_matrix(self.airframe, self.losses)
+        self._coeffs = sum(self.rows, ()) + self._gyro
+
+    def wrench_expansion(self, c, d) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
+        """The wrenches A, B, C with wrench(W^2, W) = A + B E + C E^2 for W = c + d E.
+
+        W^2 = c^2 + 2 c d E + d^2 E^2 and W = c + d E, per rotor: A = wrench(c^2, c),
+        B = wrench(2 c d, d), C = wrench(d^2, 0), the same sums as those three calls.
+        """
+        c0, c1, c2, c3, c4, c5 = c
+        d0, d1, d2, d3, d4, d5 = d
+        return (self.wrench((c0 * c0, c1 * c1, c2 * c2, c3 * c3, c4 * c4, c5 * c5), c),
+                self.wrench((2.0 * c0 * d0, 2.0 * c1 * d1, 2.0 * c2 * d2, 2.0 * c3 * d3, 2.0 * c4 * d4,
+                             2.0 * c5 * d5), d),
+                self.wrench((d0 * d0, d1 * d1, d2 * d2, d3 * d3, d4 * d4, d5 * d5), HEALTHY))
 
     def wrench(self, w_sq, w) -> tuple[float, float, float, float, float]:
         """(U1, U2, U3, U4, h_z) for squared speeds ``w_sq`` and speeds ``w``.
@@ -98,11 +112,17 @@ class RotorModel:
         Squares and speeds are separate arguments because the motor model feeds
         this with combinations of basis terms, not only with true squares.
         """
-        t, r, p, y = self.rows
+        # Written out for six rotors: a generator per sum cost ~7 us a call, and the
+        # sim calls this three times per control period. Left to right from 0.0, the
+        # same additions, in the same order, as sum() on Python 3.11.
+        q0, q1, q2, q3, q4, q5 = w_sq
+        w0, w1, w2, w3, w4, w5 = w
+        (t0, t1, t2, t3, t4, t5, r0, r1, r2, r3, r4, r5, p0, p1, p2, p3, p4, p5,
+         y0, y1, y2, y3, y4, y5, g0, g1, g2, g3, g4, g5) = self._coeffs
         return (
-            sum(c * x for c, x in zip(t, w_sq)),
-            sum(c * x for c, x in zip(r, w_sq)),
-            sum(c * x for c, x in zip(p, w_sq)),
-            sum(c * x for c, x in zip(y, w_sq)),
-            sum(c * x for c, x in zip(self._gyro, w)),
+            0.0 + t0 * q0 + t1 * q1 + t2 * q2 + t3 * q3 + t4 * q4 + t5 * q5,
+            0.0 + r0 * q0 + r1 * q1 + r2 * q2 + r3 * q3 + r4 * q4 + r5 * q5,
+            0.0 + p0 * q0 + p1 * q1 + p2 * q2 + p3 * q3 + p4 * q4 + p5 * q5,
+            0.0 + y0 * q0 + y1 * q1 + y2 * q2 + y3 * q3 + y4 * q4 + y5 * q5,
+            0.0 + g0 * w0 + g1 * w1 + g2 * w2 + g3 * w3 + g4 * w4 + g5 * w5,
         )
