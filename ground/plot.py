@@ -212,10 +212,15 @@ def plot(tlogs, out_dir, labels=None, faults=None) -> list[Path]:
     labels = list(labels) if labels is not None else default_labels(paths)
     if len(labels) != len(paths):
         raise ValueError(f"plot: {len(labels)} labels for {len(paths)} logs")
-    logs = [extract(read_tlog(p)) for p in paths]
-    for p, log in zip(paths, logs):
+    return plot_logs([extract(read_tlog(p)) for p in paths], [str(p) for p in paths], out_dir, labels, faults)
+
+
+def plot_logs(logs, names, out_dir, labels, faults=None) -> list[Path]:
+    """plot() for logs already extracted (a caller that has read them saves a second read);
+    ``names`` say which log an error is about."""
+    for name, log in zip(names, logs):
         if len(log.truth_t_s) == 0 or len(log.ref_t_s) == 0:
-            raise ValueError(f"{p}: the log needs the sim's HIL_STATE_QUATERNION and the "
+            raise ValueError(f"{name}: the log needs the sim's HIL_STATE_QUATERNION and the "
                              f"vehicle's POSITION_TARGET_LOCAL_NED to draw tracking figures")
     plt = _pyplot()
     out = Path(out_dir)

@@ -218,9 +218,10 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         "passed": all(c["passed"] for c in checks),
     }
     if opts.figures:
-        from ground.plot import plot
+        from ground.plot import plot_logs
         faults = [(t0 + f.t_s, f.motor, f.loss) for f in scn.faults]
-        report["figures"] = [str(p) for p in plot([out / "flight.tlog"], out, labels=[controller], faults=faults)]
+        report["figures"] = [str(p) for p in plot_logs([log], [str(out / "flight.tlog")], out, [controller],
+                                                       faults)]
     report["wall_s"] = round(time.monotonic() - wall0, 3)
     (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
     return report
