@@ -5,7 +5,9 @@ import pytest
 
 from ground import modes
 from ground.cli import main
-from ground.plot import plot
+from ground.flightlog import FlightLog, extract
+from ground.plot import plot, plot_logs
+from ground.tlog import read_tlog
 from ground.tlog import TlogWriter
 from mqshared.geo import GeoOrigin
 from mqshared.mavlink_ids import SIM_COMPONENT, mavlink
@@ -87,6 +89,17 @@ def test_plot_cli_and_caller_faults(tmp_path, capsys):
     paths = plot([a], tmp_path / "g", faults=[(START_S + 15.0, 3, 1.0)])
     assert paths[-1].name == "faults.png" and paths[-1].stat().st_size > 10_000
     assert main(["plot", str(a), "--labels", "x,y"]) == 2
+
+
+@pytest.mark.timeout(60)
+def test_plot_logs_draws_an_extracted_log_as_plot_draws_its_file(tmp_path):
+    # mq-scenario hands the FlightLog its report used to plot_logs instead of reading the tlog again
+    a = tmp_path / "one.tlog"
+    write_flight(a, 0.5)
+    paths = plot_logs([extract(read_tlog(a))], [str(a)], tmp_path / "f", ["AT2FBC"])
+    assert [p.name for p in paths] == [p.name for p in plot([a], tmp_path / "g")]
+    with pytest.raises(ValueError, match="^run/flight.tlog: the log needs the sim's HIL_STATE_QUATERNION"):
+        plot_logs([FlightLog()], ["run/flight.tlog"], tmp_path / "h", ["x"])
 
 
 def test_without_matplotlib_the_cli_says_install_the_plot_extra(tmp_path, capsys, monkeypatch):
