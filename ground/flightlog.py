@@ -35,6 +35,7 @@ import numpy as np
 from ground import modes
 from ground.statustext import TextAssembler
 from mqshared.geo import GeoOrigin
+from mqshared.hil_codec import FrameHeader
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SIM_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.param_protocol import decode_param_id
 from mqshared.rotations import euler_from_quat
@@ -104,20 +105,25 @@ class _Extractor:
         self.clock_s = t_s if self.clock_s is None else max(self.clock_s, t_s)
 
     def feed(self, msg) -> None:
-        kind = msg.get_type()
+        if type(msg) is FrameHeader:              # a frame the reader did not build: order only
+            if msg.src_system == SYSTEM_ID and msg.src_component == AUTOPILOT_COMPONENT:
+                self._count(msg.seq)
+            return
         src = (msg.get_srcSystem(), msg.get_srcComponent())
         if src[0] != SYSTEM_ID:
             return
         if src[1] == AUTOPILOT_COMPONENT:
-            # The vehicle numbers its ground-link frames 0..255 in turn: a gap is a frame the
-            # recording lost (the sim's forwarded frames are decimated, so only these count).
-            seq = msg.get_seq()
-            if self._last_seq is not None:
-                self.log.lost_frames += (seq - self._last_seq - 1) % 256
-            self._last_seq = seq
-        handler = getattr(self, "_on_" + kind.lower(), None)
+            self._count(msg.get_seq())
+        handler = getattr(self, "_on_" + msg.get_type().lower(), None)
         if handler is not None:
             handler(msg, src)
+
+    def _count(self, seq: int) -> None:
+        # The vehicle numbers its ground-link frames 0..255 in turn: a gap is a frame the
+        # recording lost (the sim's forwarded frames are decimated, so only these count).
+        if self._last_seq is not None:
+            self.log.lost_frames += (seq - self._last_seq - 1) % 256
+        self._last_seq = seq
 
     def _now(self) -> float:
         return self.clock_s if self.clock_s is not None else 0.0
@@ -231,8 +237,24 @@ class _Extractor:
         return log
 
 
+# What mq-scenario's report reads when it draws no figures (its window starts at the
+# vehicle's own "mission started at t" text): a tlog reader need not build the other
+# messages (ground/tlog.py, ``decode``). The FlightLog of such a read has no estimate,
+# rotor or U series, and its untimed events (texts, modes, ACKs, items reached) are
+# stamped on the truth and reference clock alone, up to one 50 Hz telemetry period
+# earlier than in a full read (so mission_start_s may be too). Its truth, reference,
+# lost frames and notes are the full read's.
+REPORT_MESSAGES = frozenset({
+    mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION, mavlink.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED,
+    mavlink.MAVLINK_MSG_ID_HEARTBEAT, mavlink.MAVLINK_MSG_ID_COMMAND_ACK, mavlink.MAVLINK_MSG_ID_PARAM_VALUE,
+    mavlink.MAVLINK_MSG_ID_STATUSTEXT, mavlink.MAVLINK_MSG_ID_MISSION_ITEM_REACHED,
+    mavlink.MAVLINK_MSG_ID_HOME_POSITION,
+})
+
+
 def extract(messages) -> FlightLog:
-    """Build the FlightLog of a message sequence in record order."""
+    """Build the FlightLog of a message sequence in record order (FrameHeaders count for
+    the recording's sequence gaps only)."""
     ex = _Extractor()
     for msg in messages:
         ex.feed(msg)

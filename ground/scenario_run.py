@@ -30,7 +30,7 @@ from pathlib import Path
 
 from ground.connection import Connection
 from ground.errors import GroundError
-from ground.flightlog import extract
+from ground.flightlog import REPORT_MESSAGES, extract
 from ground.mission import upload
 from ground.report import iae_from_log
 from ground.scenario import Scenario, judge, sim_schedule_yaml
@@ -190,7 +190,8 @@ def _mission_start_s(scn: Scenario, log) -> float:
 
 def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summary: dict,
             wall0: float, flight_wall_s: float, opts: RunOptions) -> dict:
-    log = extract(read_tlog(out / "flight.tlog"))
+    # The figures need every series; the report alone only truth, reference and events.
+    log = extract(read_tlog(out / "flight.tlog", None if opts.figures else REPORT_MESSAGES))
     t0 = _mission_start_s(scn, log)
     result = iae_from_log(log, t0, scn.duration_s)
     if result["duration_s"] < scn.duration_s - _TELEMETRY_PERIOD_S:

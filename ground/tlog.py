@@ -17,7 +17,7 @@ import struct
 import threading
 import time
 from pathlib import Path
-from typing import Iterator
+from typing import Collection, Iterator
 
 from mqshared.hil_codec import Decoder
 from mqshared.mavlink_ids import mavlink
@@ -94,9 +94,15 @@ def _frame_spans(data: bytes) -> list[tuple[int, int]]:
 
 
 class TlogReader:
-    """Iterate ``(record_time_usec, message)`` over a tlog; ``bad_frames`` counts what was skipped."""
+    """Iterate ``(record_time_usec, message)`` over a tlog; ``bad_frames`` counts what was skipped.
 
-    def __init__(self, path: str | Path):
+    ``decode``, when given, is the set of message ids to build: frames of other
+    messages are checked all the same (a corrupt one is skipped and counted) but come
+    as a mqshared.hil_codec.FrameHeader, at about a third of the cost of a message
+    (2.5-3 against 7-9 us).
+    """
+
+    def __init__(self, path: str | Path, decode: Collection[int] | None = None):
         self.path = Path(path)
         try:
             self._data = self.path.read_bytes()
@@ -104,23 +110,34 @@ class TlogReader:
             raise ValueError(f"{self.path}: file not found") from None
         except OSError as exc:
             raise ValueError(f"{self.path}: cannot read ({exc.strerror})") from None
+        self._decode = None if decode is None else frozenset(decode)
         self.bad_frames = 0
 
     def __iter__(self) -> Iterator[tuple[int, object]]:
         data, i, n = self._data, 0, len(self._data)
+        wanted = self._decode
         # Each record holds one whole frame: decode it directly (CRC checked), at about
         # a third of the cost of pymavlink's parse_buffer() (7-10 against 22-25 us a frame).
-        decode = Decoder()
-        while i + _STAMP.size < n:
-            length = _frame_length(data, i + _STAMP.size)
-            end = i + _STAMP.size + (length or 0)
+        decoder = Decoder()
+        header = decoder.header
+        first = _STAMP.size
+        while i + first < n:
+            start = i + first
+            length = _frame_length(data, start)
+            end = start + (length or 0)
             if length is None or end > n:
                 # Not a record boundary: resynchronise one byte further on.
                 self.bad_frames += 1
                 i += 1
                 continue
+            frame = data[start:end]
             try:
-                msg = decode(data[i + _STAMP.size:end])
+                # The id of a MAVLink 2 frame is bytes 7-9 (a MAVLink 1 frame is always built).
+                if wanted is not None and frame[0] == _V2_MAGIC and \
+                        frame[7] | frame[8] << 8 | frame[9] << 16 not in wanted:
+                    msg = header(frame)
+                else:
+                    msg = decoder(frame)
             except mavlink.MAVError:
                 self.bad_frames += 1
                 i += 1
@@ -129,9 +146,10 @@ class TlogReader:
             i = end
 
 
-def read_tlog(path: str | Path) -> list:
-    """All messages of a tlog in record order (ValueError if it is missing or holds none)."""
-    reader = TlogReader(path)
+def read_tlog(path: str | Path, decode: Collection[int] | None = None) -> list:
+    """All messages of a tlog in record order (ValueError if it is missing or holds none);
+    with ``decode``, the messages of other ids as FrameHeaders (see TlogReader)."""
+    reader = TlogReader(path, decode)
     messages = [msg for _, msg in reader]
     if not messages:
         raise ValueError(f"{path}: no MAVLink messages in the file")

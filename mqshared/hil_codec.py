@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import struct
 from operator import attrgetter
+from typing import NamedTuple
 
 from pymavlink.generator import mavcrc
 
@@ -152,13 +153,25 @@ def split(data: bytes, kinds: dict[int, Kind]) -> tuple[list[tuple[int, tuple, b
     return found, b"".join(rest)
 
 
+class FrameHeader(NamedTuple):
+    """A whole frame checked as Decoder checks it (length, CRC) but whose message was not
+    built (Decoder.header): who sent it, in which order, and what it was."""
+
+    msg_id: int
+    seq: int
+    src_system: int
+    src_component: int
+
+
 class Decoder:
     """One whole frame -> the pymavlink message object ``MAVLink.decode`` makes of it.
 
     For an unsigned MAVLink 2 frame of a known message the object is built here (same
     class, fields, header, buffers) at about two thirds of its cost (7-10 against
-    12-16 us a frame; parse_buffer takes 22-25): a flight log holds tens of thousands. MAVLink 1, signed and unknown frames go to
-    pymavlink's own decode. A bad length or CRC raises mavlink.MAVError, as it does.
+    12-16 us a frame; parse_buffer takes 22-25): a flight log holds tens of thousands.
+    MAVLink 1, signed and unknown frames go to pymavlink's own decode. A bad length or
+    CRC raises mavlink.MAVError, as it does. ``header`` checks a frame the same way
+    without building its message (2.5-3 us), for a reader that has no use for its fields.
     """
 
     def __init__(self):
@@ -166,22 +179,10 @@ class Decoder:
         self._plans: dict[int, tuple] = {}
 
     def __call__(self, frame: bytes):
-        if len(frame) < 12 or frame[0] != _MAGIC or frame[2] != 0:
+        checked = self._check(frame)
+        if checked is None:
             return self._mav.decode(bytearray(frame))
-        mlen, incompat, compat, seq, sysid, compid, id_low, id_high = _HEADER.unpack_from(frame, 1)
-        msg_id = id_low | id_high << 16
-        plan = self._plans.get(msg_id)
-        if plan is None:
-            cls = mavlink.mavlink_map.get(msg_id)
-            if cls is None:
-                return self._mav.decode(bytearray(frame))
-            plan = self._plans[msg_id] = _decode_plan(cls)
-        cls, crc_extra, unpacker, fields_of = plan
-        if mlen != len(frame) - 12:
-            raise mavlink.MAVError(f"invalid MAVLink message length: got {len(frame) - 12}, expected {mlen}")
-        crc = _CRC.unpack_from(frame, 10 + mlen)[0]
-        if _crc16(frame[1:10 + mlen] + crc_extra) != crc:
-            raise mavlink.MAVError(f"invalid MAVLink CRC in msgID {msg_id}")
+        (cls, _, unpacker, fields_of), (mlen, incompat, compat, seq, sysid, compid, msg_id, crc) = checked
         size = unpacker.size
         payload = frame[10:10 + mlen]
         values = unpacker.unpack(payload + bytes(size - mlen) if mlen < size else payload[:size])
@@ -190,6 +191,35 @@ class Decoder:
         msg._msgbuf, msg._payload, msg._crc = buf, buf[6:-2], crc     # as pymavlink sets them
         msg._header = mavlink.MAVLink_header(msg_id, incompat, compat, mlen, seq, sysid, compid)
         return msg
+
+    def header(self, frame: bytes) -> FrameHeader:
+        """The checked header of a whole frame (raises mavlink.MAVError where __call__ does)."""
+        checked = self._check(frame)
+        if checked is None:
+            msg = self._mav.decode(bytearray(frame))
+            return FrameHeader(msg.get_msgId(), msg.get_seq(), msg.get_srcSystem(), msg.get_srcComponent())
+        _, (_, _, _, seq, sysid, compid, msg_id, _) = checked
+        return FrameHeader(msg_id, seq, sysid, compid)
+
+    def _check(self, frame: bytes):
+        """(decode plan, header fields and CRC) of a valid unsigned MAVLink 2 frame of a
+        known message; None for one pymavlink must decode; MAVError if it is corrupt."""
+        if len(frame) < 12 or frame[0] != _MAGIC or frame[2] != 0:
+            return None
+        mlen, incompat, compat, seq, sysid, compid, id_low, id_high = _HEADER.unpack_from(frame, 1)
+        msg_id = id_low | id_high << 16
+        plan = self._plans.get(msg_id)
+        if plan is None:
+            cls = mavlink.mavlink_map.get(msg_id)
+            if cls is None:
+                return None
+            plan = self._plans[msg_id] = _decode_plan(cls)
+        if mlen != len(frame) - 12:
+            raise mavlink.MAVError(f"invalid MAVLink message length: got {len(frame) - 12}, expected {mlen}")
+        crc = _CRC.unpack_from(frame, 10 + mlen)[0]
+        if _crc16(frame[1:10 + mlen] + plan[1]) != crc:
+            raise mavlink.MAVError(f"invalid MAVLink CRC in msgID {msg_id}")
+        return plan, (mlen, incompat, compat, seq, sysid, compid, msg_id, crc)
 
 
 def _decode_plan(cls) -> tuple:

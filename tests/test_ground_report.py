@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 
 from ground import modes
-from ground.flightlog import extract
+from ground.flightlog import REPORT_MESSAGES, extract
 from ground.report import compute_iae, integrate_abs, markdown_table
 from ground.tlog import TlogReader, TlogWriter, read_tlog
 from mqshared.geo import GeoOrigin
+from mqshared.hil_codec import FrameHeader
 from mqshared.mavlink_ids import SIM_COMPONENT, mavlink
 from mqshared.rotations import quat_from_euler, wrap_pi
 
@@ -104,6 +105,33 @@ def test_log_extraction(tlog):
     assert [m[1] for m in log.modes] == ["HOLD", "HOLD", "MISSION", "MISSION"]
     assert log.truth_p_W_m[-1] == pytest.approx(truth_ned(1000), abs=1e-9)
     assert log.truth_p_W_m[-1][2] == pytest.approx(-3.0)
+
+
+def test_a_report_only_read_builds_what_the_report_needs_and_keeps_its_numbers(tmp_path, tlog):
+    full = extract(read_tlog(tlog))
+    msgs = read_tlog(tlog, REPORT_MESSAGES)
+    built = {m.get_type() for m in msgs if type(m) is not FrameHeader}
+    assert built == {"HOME_POSITION", "POSITION_TARGET_LOCAL_NED", "COMMAND_ACK", "HEARTBEAT",
+                     "HIL_STATE_QUATERNION"}
+    part = extract(msgs)
+    for name in ("truth_t_s", "truth_p_W_m", "truth_euler_rad", "ref_t_s", "ref_p_W_m", "ref_yaw_rad"):
+        assert np.array_equal(getattr(part, name), getattr(full, name)), name
+    assert part.mission_start_s == full.mission_start_s and part.notes == full.notes
+    # frames it did not build still count for the recording's gaps, and are still CRC-checked
+    ap = mavlink.MAVLink(None, 1, 1)
+    w = TlogWriter(tmp_path / "gap.tlog")
+    for i in range(6):
+        data = bytearray(mavlink.MAVLink_named_value_float_message(i, b"U1", 0.0).pack(ap))
+        ap.seq = (ap.seq + 1) % 256
+        if i == 5:
+            data[-3] ^= 0x55                         # corrupt: skipped, as a full read skips it
+        if i != 2:
+            w.write(bytes(data))
+    w.close()
+    reader = TlogReader(tmp_path / "gap.tlog", REPORT_MESSAGES)
+    headers = [m for _, m in reader]
+    assert [h.seq for h in headers] == [0, 1, 3, 4] and reader.bad_frames > 0
+    assert extract(headers).lost_frames == 1 == extract(read_tlog(tmp_path / "gap.tlog")).lost_frames
 
 
 def test_integrate_abs_is_exact_for_linear_errors():

@@ -77,11 +77,15 @@ def test_decoder_builds_what_pymavlinks_decode_builds(cls):
     ours, ref = hil_codec.Decoder(), mavlink.MAVLink(None)
     for _ in range(5):
         frame = _random_message(cls, rng).pack(mav)
-        assert _same(ours(frame), ref.decode(bytearray(frame)))
+        expected = ref.decode(bytearray(frame))
+        assert _same(ours(frame), expected)
+        assert ours.header(frame) == (cls.id, expected.get_seq(), SYSTEM_ID, AUTOPILOT_COMPONENT)
         bad = bytearray(frame)
         bad[-3] ^= 0x55                                  # payload (or header) byte flipped: CRC fails
         with pytest.raises(mavlink.MAVError):
             ours(bytes(bad))
+        with pytest.raises(mavlink.MAVError):            # a header is checked as a message is
+            ours.header(bytes(bad))
 
 
 def test_decoder_hands_mavlink1_and_unknown_ids_to_pymavlink():
@@ -92,3 +96,4 @@ def test_decoder_hands_mavlink1_and_unknown_ids_to_pymavlink():
     unknown = bytearray(mavlink.MAVLink_heartbeat_message(2, 3, 4, 5, 6, 3).pack(v1))
     unknown[7:10] = (0xFFFFF0).to_bytes(3, "little")       # an id the dialect does not have
     assert hil_codec.Decoder()(bytes(unknown)).get_type() == "UNKNOWN_16777200"
+    assert hil_codec.Decoder().header(frame) == (0, 0, SYSTEM_ID, AUTOPILOT_COMPONENT)
