@@ -24,9 +24,11 @@ PEER_TIMEOUT_S = 30.0
 _TICK_S = 0.02           # wall-time housekeeping period (protocol retries, link health)
 SPIN_S = 0.0005
 DATAGRAM_MAX = 1400      # bytes
-# Ground frames wait (wall time) to fill a datagram: in lockstep flat out one step's
+# Telemetry frames wait (wall time) to fill a datagram: in lockstep flat out one step's
 # telemetry is ~100 bytes every ~0.3 ms, and a datagram per step would wake every
 # listener thousands of times a second on the same two cores the pair runs on.
+# Answers to the ground (mission and parameter protocols, command ACKs) are not held:
+# a ground tool waits for each one (a mission upload is a reply per item).
 GCS_HOLD_S = 0.01
 GCS_FILL = 1000          # bytes: send once this much is waiting
 
@@ -78,7 +80,9 @@ class AutopilotApp:
         for line in lines:
             print(f"autopilot: {line}", flush=True)
 
-    def _flush(self, box: Outbox, now: float) -> None:
+    def _flush(self, box: Outbox, now: float, hold: bool = True) -> None:
+        """Send ``box``; its ground frames wait (GCS_HOLD_S) only when ``hold``, and
+        frames held before them go first, so the ground sees them in order."""
         for data in box.hil:
             self.hil.send_bytes(data)
         if box.gcs:
@@ -86,6 +90,8 @@ class AutopilotApp:
                 self._gcs_due = now + GCS_HOLD_S
             self._gcs_pending += box.gcs
             self._gcs_pending_bytes += sum(map(len, box.gcs))
+            if not hold:
+                self._send_gcs(now)
         self._send_gcs_when_due(now)
         if box.log:
             self._say(box.log)
@@ -131,10 +137,10 @@ class AutopilotApp:
             if gcs in ready:
                 for data, addr in gcs.recv_datagrams(0.0):
                     self.peers[addr] = now
-                    self._flush(vehicle.on_gcs_datagram(data, now), now)
+                    self._flush(vehicle.on_gcs_datagram(data, now), now, hold=False)
             if now >= next_tick:
                 next_tick = now + _TICK_S
-                self._flush(vehicle.on_wall_tick(now), now)
+                self._flush(vehicle.on_wall_tick(now), now, hold=False)
             self._send_gcs_when_due(now)      # a hold may end with no new frames
         if self._gcs_pending:
             self._send_gcs(time.monotonic())

@@ -18,6 +18,9 @@ from __future__ import annotations
 import os
 
 os.environ["MAVLINK20"] = "1"
+# mavutil loads this dialect when imported: ours (mqshared/mavlink_ids.py, loaded anyway)
+# instead of its default "all", ~70 ms of start-up for every mq-gcs and mq-scenario run.
+os.environ.setdefault("MAVLINK_DIALECT", "development")
 
 import socket  # noqa: E402
 import threading  # noqa: E402

@@ -1,4 +1,5 @@
-"""autopilot/app.py's ground-link batching: frames wait at most GCS_HOLD_S to fill a datagram."""
+"""autopilot/app.py's ground-link batching: telemetry waits at most GCS_HOLD_S to fill a datagram,
+answers to the ground go at once."""
 import pytest
 
 from autopilot import app as app_mod
@@ -43,3 +44,12 @@ def test_a_full_batch_goes_out_at_once_split_at_the_datagram_limit(pair):
     got = received(ground)
     assert b"".join(got) == b"".join(frames)                 # nothing lost, nothing reordered
     assert all(len(d) <= app_mod.DATAGRAM_MAX for d in got) and len(got) == 2
+
+
+def test_an_answer_to_the_ground_goes_at_once_after_what_was_held(pair):
+    ap, ground = pair
+    ap._flush(Outbox(gcs=[b"t" * 40]), now=7.0)                      # telemetry of a HIL step: held
+    ap._flush(Outbox(gcs=[]), now=7.0, hold=False)                   # nothing to answer: still held
+    assert received(ground) == []
+    ap._flush(Outbox(gcs=[b"r" * 30]), now=7.0, hold=False)          # e.g. a MISSION_REQUEST_INT
+    assert received(ground) == [b"t" * 40 + b"r" * 30]               # in order, without the hold
