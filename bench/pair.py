@@ -7,7 +7,10 @@ Not a test. Measures, on this machine, back to back:
    busy-poll, then select). floor_rtf = 4 ms / median round trip.
 2. the PAIR: `mq-scenario run` of the Task 1 scenario (1 kHz physics, 250 Hz
    control, EKF on sensors, AT2FBC, faults, the recorder writing the tlog),
-   flat out; rtf = the sim's achieved sim seconds per wall second.
+   flat out; rtf = the sim's achieved sim seconds per wall second, and the
+   command's whole wall time (start-up, 43 s of sim time: the 30 s window and
+   the landing, and the report; no figures), and the same scenario flown for
+   its 30 s window only (the issue's "30 s Task 1 scenario").
 Repeats both ``--repeat`` times (the machine is noisy) and prints every figure,
 then `rtf=<median> floor_rtf=<median>` as the LAST line.
 
@@ -24,6 +27,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import yaml
 
 from mqshared.mavlink_ids import LOOPBACK, mavlink
 from mqshared.udp_link import UdpLink
@@ -73,16 +78,30 @@ def floor_us(steps: int) -> float:
     return statistics.median(times) * 1e6
 
 
-def pair_rtf() -> tuple[float, float]:
-    """(achieved real-time factor, wall s) of one flat-out Task 1 scenario run."""
+def thirty_s_scenario(folder: Path) -> Path:
+    """The Task 1 scenario flown for its 30 s IAE window only (run_s 30: 33 s of sim time,
+    no landing, so without the mission_completed expectation), written into ``folder``."""
+    scn = yaml.safe_load(SCENARIO.read_text())
+    scn["mission"] = str((SCENARIO.parent / scn["mission"]).resolve())
+    scn["run_s"] = scn["duration_s"]
+    scn["expectations"].pop("mission_completed")
+    path = folder / "task1_30s.yaml"
+    path.write_text(yaml.safe_dump(scn))
+    return path
+
+
+def pair_rtf(scenario: Path = SCENARIO) -> tuple[float, float]:
+    """(achieved real-time factor, wall s) of one flat-out scenario run; the wall
+    time is the whole command's, from starting the interpreter to its exit."""
     with tempfile.TemporaryDirectory() as out:
-        proc = subprocess.run([sys.executable, "-m", "ground.scenario_cli", "run", str(SCENARIO), "--out", out,
+        t0 = time.perf_counter()
+        proc = subprocess.run([sys.executable, "-m", "ground.scenario_cli", "run", str(scenario), "--out", out,
                                "--no-figures"], capture_output=True, text=True, timeout=300)
+        wall_s = time.perf_counter() - t0
         report_path = Path(out) / "report.json"
         if not report_path.exists():
             raise RuntimeError(f"scenario run failed: {proc.stderr.strip().splitlines()[-1:]}")
-        report = json.loads(report_path.read_text())
-        return report["rtf"], report["wall_s"]
+        return json.loads(report_path.read_text())["rtf"], wall_s
 
 
 def main() -> int:
@@ -90,15 +109,20 @@ def main() -> int:
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--steps", type=int, default=5000)
     args = p.parse_args()
-    floors, rtfs = [], []
-    for k in range(args.repeat):
-        f = floor_us(args.steps)
-        floors.append(PERIOD_S * 1e6 / f)
-        rtf, wall = pair_rtf()
-        rtfs.append(rtf)
-        print(f"run {k + 1}: floor {f:.1f} us/step (floor_rtf {floors[-1]:.1f}), pair rtf {rtf:.2f} "
-              f"(scenario wall {wall:.2f} s), ratio {rtf / floors[-1]:.2f}", flush=True)
+    floors, rtfs, walls30 = [], [], []
+    with tempfile.TemporaryDirectory() as folder:
+        short = thirty_s_scenario(Path(folder))
+        for k in range(args.repeat):
+            f = floor_us(args.steps)
+            floors.append(PERIOD_S * 1e6 / f)
+            rtf, wall = pair_rtf()
+            rtfs.append(rtf)
+            walls30.append(pair_rtf(short)[1])
+            print(f"run {k + 1}: floor {f:.1f} us/step (floor_rtf {floors[-1]:.1f}), pair rtf {rtf:.2f} "
+                  f"(scenario wall {wall:.2f} s; 30 s scenario {walls30[-1]:.2f} s), "
+                  f"ratio {rtf / floors[-1]:.2f}", flush=True)
     rtf, floor = statistics.median(rtfs), statistics.median(floors)
+    print(f"median 30 s Task 1 scenario wall (start-up and report included) = {statistics.median(walls30):.2f} s")
     print(f"median ratio rtf/floor_rtf = {rtf / floor:.2f}")
     print(f"rtf={rtf:.2f} floor_rtf={floor:.2f}")
     return 0
