@@ -1,8 +1,11 @@
 """The data passed between the autopilot's layers (PX4's "uORB topics" idea).
 
-Owns: small immutable records, one per kind of datum, with frame and unit in
-every field name. Vectors are tuples of floats (cheap to build and read at
-250 Hz). World frame NED, body frame FRD, Euler angles ZYX (roll phi, pitch
+Owns: small records, one per kind of datum, with frame and unit in every field
+name, never changed once built (by convention: a frozen dataclass's __init__
+costs ~0.25 us a field, object.__setattr__ each, and several of these are built
+every 4 ms step on the lockstep's critical path: frozen, they cost 5 % of the
+sim's and the vehicle's instructions per step, counted with callgrind).
+Vectors are tuples of floats (cheap to build and read at 250 Hz). World frame NED, body frame FRD, Euler angles ZYX (roll phi, pitch
 theta, yaw psi), SI units, time in integer microseconds of SIM time.
 
 Flow: link -> SensorSample/GpsSample -> estimator -> StateEstimate;
@@ -38,7 +41,7 @@ class LandedState(str, Enum):
     LANDING = "landing"
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class SensorSample:
     """One HIL_SENSOR. ``*_fresh`` say which groups carry a new sample."""
 
@@ -54,7 +57,7 @@ class SensorSample:
     baro_fresh: bool
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class GpsSample:
     """One HIL_GPS, already in SI units."""
 
@@ -69,7 +72,7 @@ class GpsSample:
     satellites_visible: int
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class GroundTruth:
     """One HIL_STATE_QUATERNION, in local NED relative to the home the sim reports."""
 
@@ -82,7 +85,7 @@ class GroundTruth:
     v_W_m_s: Vec3
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class StateEstimate:
     """The vehicle state the controllers see (truth or estimated)."""
 
@@ -96,7 +99,7 @@ class StateEstimate:
     valid: bool = True
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class Reference:
     """The navigator's setpoint: a point of a time-parameterised trajectory."""
 
@@ -109,7 +112,7 @@ class Reference:
     yaw_acc_rad_s2: float = 0.0
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class Wrench:
     """Virtual controls of Eq. (3): U1 thrust along -z_B, U2..U4 body torques (FRD)."""
 
@@ -119,7 +122,7 @@ class Wrench:
     yaw_nm: float          # U4
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class MotorCommand:
     """What goes into HIL_ACTUATOR_CONTROLS: W_cmd / W_max per motor 1..6 in [0, 1]."""
 

@@ -36,9 +36,10 @@ from sim.physics.rotors import RotorModel
 MODELS = ("rigid", "paper")
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class PlantTruth:
-    """The true state at ``time_s`` (NED/FRD, SI)."""
+    """The true state at ``time_s`` (NED/FRD, SI). Never changed once built; not frozen
+    because it is built every period and a frozen __init__ costs ~0.25 us a field."""
 
     time_s: float
     p_W_m: tuple[float, float, float]
