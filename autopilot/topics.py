@@ -5,8 +5,9 @@ name, never changed once built (by convention: a frozen dataclass's __init__
 costs ~0.25 us a field, object.__setattr__ each, and several of these are built
 every 4 ms step on the lockstep's critical path: frozen, they cost 5 % of the
 sim's and the vehicle's instructions per step, counted with callgrind).
-Vectors are tuples of floats (cheap to build and read at 250 Hz). World frame NED, body frame FRD, Euler angles ZYX (roll phi, pitch
-theta, yaw psi), SI units, time in integer microseconds of SIM time.
+Vectors are tuples of floats (cheap to build and read at 250 Hz). World frame
+NED, body frame FRD, Euler angles ZYX (roll phi, pitch theta, yaw psi), SI
+units, time in integer microseconds of SIM time.
 
 Flow: link -> SensorSample/GpsSample -> estimator -> StateEstimate;
 navigator -> Reference; controller(StateEstimate, Reference) -> Wrench;
