@@ -93,8 +93,8 @@ def _run_parser() -> _Parser:
     p.add_argument("--summary", default=None, metavar="FILE",
                    help="also write the run's summary (sim time, crash, real-time factor) as JSON")
     p.add_argument("--start-on-stdin", action="store_true",
-                   help="load everything, then wait for one line on standard input before listening "
-                        "(for launchers that start the sim while they prepare the vehicle)")
+                   help="load everything and bind the HIL port, then wait for one line on standard input "
+                        "before serving (for launchers that start the sim while they prepare the vehicle)")
     return p
 
 
@@ -106,9 +106,6 @@ def _run(argv: list[str]) -> int:
     sim = build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
                            args.init_pos, args.init_yaw)
     host, port = parse_endpoint(args.hil)
-    if args.start_on_stdin and not sys.stdin.readline():
-        print("mq-sim: standard input closed before the start line: not starting", file=sys.stderr)
-        return 1
     try:
         link = UdpLink(bind=(host, port), system_id=SYSTEM_ID, component_id=SIM_COMPONENT)
     except OSError as exc:
@@ -116,6 +113,11 @@ def _run(argv: list[str]) -> int:
         print(f"mq-sim: cannot listen on {host}:{port}: {exc.strerror or exc}", file=sys.stderr)
         return 1
     with link:
+        # Bound before the start line: the autopilot's HEARTBEATs wait in the socket, so
+        # lockstep starts the moment the line comes (not at the autopilot's next call).
+        if args.start_on_stdin and not sys.stdin.readline():
+            print("mq-sim: standard input closed before the start line: not starting", file=sys.stderr)
+            return 1
         server = HilServer(sim, link, config.hil_timeout_s, args.speedup, args.duration)
         for sig in (signal.SIGINT, signal.SIGTERM):
             signal.signal(sig, lambda *_: server.request_stop())

@@ -130,20 +130,29 @@ def test_sigterm_while_waiting_for_the_autopilot_ends_with_the_summary():
 @pytest.mark.timeout(60)
 def test_start_on_stdin_holds_the_link_until_the_line_and_refuses_a_closed_input():
     """mq-scenario starts the sim early and releases it after the upload: before the line the
-    sim does not listen (nothing can start the lockstep); EOF instead of a line is no start."""
+    sim is bound but sends nothing, whatever calls it; the line starts lockstep at once with
+    the autopilot whose HEARTBEAT waited in the socket; EOF instead of a line is no start."""
     port = free_port()
     argv = [sys.executable, "-m", "sim", "--hil", f"127.0.0.1:{port}", "--start-on-stdin"]
     proc = subprocess.Popen(argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    autopilot = UdpLink(peer=("127.0.0.1", port))
+    hb = mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_HEXAROTOR, mavlink.MAV_AUTOPILOT_GENERIC,
+                                           0, 0, mavlink.MAV_STATE_STANDBY, 3)
     try:
-        time.sleep(1.0)
-        probe = UdpLink(bind=("127.0.0.1", port))      # the port is still free: nobody listens yet
-        probe.close()
+        for _ in range(15):                            # calls while the sim loads, then holds
+            autopilot.send(hb)
+            assert autopilot.recv(0.1) == []
         proc.stdin.write("start\n")
         proc.stdin.flush()
-        assert "waiting for an autopilot HEARTBEAT" in proc.stdout.readline()
+        sensors = []
+        deadline = time.monotonic() + 5.0
+        while not sensors and time.monotonic() < deadline:
+            sensors = [m for m in autopilot.recv(0.2) if m.get_type() == "HIL_SENSOR"]
+        assert sensors and sensors[0].time_usec == 0    # no further HEARTBEAT was needed
         proc.send_signal(signal.SIGTERM)
         proc.communicate(timeout=10)
     finally:
+        autopilot.close()
         if proc.poll() is None:
             proc.kill()
     assert proc.returncode == 0
