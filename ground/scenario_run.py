@@ -117,8 +117,8 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     sim = None
     conn = None
     try:
-        # The sim loads (imports, configs, plant) while the vehicle starts and takes the
-        # mission, and only then listens: nothing flies before the upload is done.
+        # The sim loads (imports, configs, plant) and binds while the vehicle starts and
+        # takes the mission, and only then serves: nothing flies before the upload is done.
         sim = _Child("sim", [py, "-m", "sim", "--hil", f"{LOOPBACK}:{hil}", "--speedup", repr(opts.speedup),
                              "--seed", str(seed), "--noise", "on" if scn.noise else "off",
                              "--model", scn.model, "--faults", str(faults_path),
