@@ -205,7 +205,9 @@ def run(opts: SitlOptions, commands: list[tuple[str, list[str]]] | None = None,
     commands = commands or [("sim", sim_command(opts)), ("autopilot", autopilot_command(opts))]
     pair = SitlPair(commands, echo)
     # SIGTERM (a service manager, a test) ends us like Ctrl-C: stop the children first.
-    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    # SIGINT too, explicitly: a shell script's `mq-sitl &` starts us with SIGINT ignored
+    # (POSIX, for background commands), and `kill -INT` would otherwise do nothing.
+    previous = {sig: signal.signal(sig, _raise_interrupt) for sig in (signal.SIGTERM, signal.SIGINT)}
     gone = None
     try:
         try:
@@ -223,7 +225,8 @@ def run(opts: SitlOptions, commands: list[tuple[str, list[str]]] | None = None,
         why = "interrupted"
     finally:
         others = [e for e in pair.stop() if gone is None or e.name != gone.name]
-        signal.signal(signal.SIGTERM, previous)
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     stopped = ", ".join(f"{e.name} ({'stopped' if e.returncode is not None else 'NOT stopped'})" for e in others)
     print(f"mq-sitl: {why}; stopping: {stopped or 'nothing left running'}", file=sys.stderr, flush=True)
     if gone is None:

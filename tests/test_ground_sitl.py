@@ -124,15 +124,18 @@ def test_cli_bad_input_is_one_line_exit_2(tmp_path):
 
 
 @pytest.mark.timeout(30)
-def test_sigterm_to_the_launcher_stops_the_children():
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT])
+def test_sigterm_or_sigint_to_the_launcher_stops_the_children(sig):
     code = ("import sys; from ground import sitl; "
             f"sys.exit(sitl.run(sitl.SitlOptions(), commands=[('sim', {SLEEPER!r}), ('autopilot', {SLEEPER!r})], "
             "echo=None))")
-    proc = subprocess.Popen([PY, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    # started as a shell script's `mq-sitl &` starts it: with SIGINT ignored
+    proc = subprocess.Popen([PY, "-c", code], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
     first = proc.stdout.readline()
     assert first.startswith("mq-sitl: started sim (pid ")
     pids = [int(part.split(")")[0]) for part in first.split("(pid ")[1:]]
-    proc.send_signal(signal.SIGTERM)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=15)
     assert proc.returncode == 0 and "interrupted; stopping: sim (stopped), autopilot (stopped)" in err
     for pid in pids:
