@@ -17,6 +17,7 @@ import sys
 from ground import commands, modes
 from ground.connection import DEFAULT_URL
 from ground.errors import GroundError
+from ground.interrupts import signals_interrupt
 
 PROG = "mq-gcs"
 
@@ -150,9 +151,10 @@ def main(argv: list[str] | None = None) -> int:
     except SystemExit as exc:            # --help, or a usage error already reported in one line
         return int(exc.code or 0)
     try:
-        if getattr(args, "offline", False):
-            return args.func(args)
-        return commands.with_connection(args)
+        with signals_interrupt():        # kill -INT / -TERM end a command as Ctrl-C does
+            if getattr(args, "offline", False):
+                return args.func(args)
+            return commands.with_connection(args)
     except ValueError as exc:            # includes ConfigError: the user's input
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2

@@ -17,6 +17,7 @@ import sys
 from pathlib import Path
 
 from ground.errors import GroundError
+from ground.interrupts import signals_interrupt
 from ground.report import AXES, UNITS
 from ground.scenario import CONTROLLERS, load_scenario
 from ground.scenario_run import RunOptions, run_scenario
@@ -159,7 +160,8 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
-        return _run(args) if args.command == "run" else _table(args)
+        with signals_interrupt():        # kill -INT / -TERM stop the pair as Ctrl-C does
+            return _run(args) if args.command == "run" else _table(args)
     except (ConfigError, ValueError) as exc:
         print(f"mq-scenario: {exc}", file=sys.stderr)
         return 2

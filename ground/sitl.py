@@ -29,6 +29,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
+from ground.interrupts import signals_interrupt
 from mqshared.mavlink_ids import AUTOPILOT_GCS_PORT, GCS_PORT, HIL_PORT, LOOPBACK, parse_endpoint
 
 Echo = Callable[[str, str, str], None]     # (child name, "stdout" | "stderr", line)
@@ -204,10 +205,13 @@ def run(opts: SitlOptions, commands: list[tuple[str, list[str]]] | None = None,
     """Start, supervise and stop the pair; 0 after Ctrl-C / SIGTERM, 1 when a child died on its own."""
     commands = commands or [("sim", sim_command(opts)), ("autopilot", autopilot_command(opts))]
     pair = SitlPair(commands, echo)
-    # SIGTERM (a service manager, a test) ends us like Ctrl-C: stop the children first.
-    # SIGINT too, explicitly: a shell script's `mq-sitl &` starts us with SIGINT ignored
-    # (POSIX, for background commands), and `kill -INT` would otherwise do nothing.
-    previous = {sig: signal.signal(sig, _raise_interrupt) for sig in (signal.SIGTERM, signal.SIGINT)}
+    # SIGTERM (a service manager, a test) and SIGINT end us like Ctrl-C: the children
+    # are stopped first (ground/interrupts.py).
+    with signals_interrupt():
+        return _supervise(pair, opts)
+
+
+def _supervise(pair: SitlPair, opts: SitlOptions) -> int:
     gone = None
     try:
         try:
@@ -225,17 +229,11 @@ def run(opts: SitlOptions, commands: list[tuple[str, list[str]]] | None = None,
         why = "interrupted"
     finally:
         others = [e for e in pair.stop() if gone is None or e.name != gone.name]
-        for sig, handler in previous.items():
-            signal.signal(sig, handler)
     stopped = ", ".join(f"{e.name} ({'stopped' if e.returncode is not None else 'NOT stopped'})" for e in others)
     print(f"mq-sitl: {why}; stopping: {stopped or 'nothing left running'}", file=sys.stderr, flush=True)
     if gone is None:
         return 0
     return 2 if gone.returncode == 2 else 1       # a child refusing its input is a bad input
-
-
-def _raise_interrupt(signum, frame):
-    raise KeyboardInterrupt
 
 
 class _Parser(argparse.ArgumentParser):
