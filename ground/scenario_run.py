@@ -83,9 +83,16 @@ class _Child:
         except OSError:                 # it died meanwhile: the run loop reports its log
             pass
 
-    def stop(self) -> None:
+    def request_stop(self) -> None:
+        """SIGINT, which both programs take as "stop" (they finish what they send first)."""
         if self.proc.poll() is None:
             self.proc.send_signal(subprocess.signal.SIGINT)
+
+    def stop(self, ask: bool = True) -> None:
+        """Stop it (``ask``: SIGINT first; else it is ending by itself) and wait, bounded."""
+        if self.proc.poll() is None:
+            if ask:
+                self.request_stop()
             try:
                 self.proc.wait(_STOP_WAIT_S)
             except subprocess.TimeoutExpired:
@@ -108,6 +115,8 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     hil, gcs, listen = free_udp_ports(3)
     faults_path = out / "faults.yaml"
     faults_path.write_text(sim_schedule_yaml(scn))
+    summary_path = out / "sim_summary.json"
+    summary_path.unlink(missing_ok=True)         # a stale one from an earlier run in DIR is no summary
     py = sys.executable
     tlog_path = out / "flight.tlog"
     tlog = TlogWriter(tlog_path)
@@ -116,6 +125,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
                               "--estimator", estimator, "--autostart-at", repr(scn.start_at_s)], out)
     sim = None
     conn = None
+    flown = False
     try:
         # The sim loads (imports, configs, plant) and binds while the vehicle starts and
         # takes the mission, and only then serves: nothing flies before the upload is done.
@@ -124,7 +134,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
                              "--model", scn.model, "--faults", str(faults_path),
                              "--init-yaw", repr(scn.initial_yaw_rad),
                              "--duration", repr(scn.start_at_s + scn.flight_s),
-                             "--summary", str(out / "sim_summary.json"), "--start-on-stdin"], out,
+                             "--summary", str(summary_path), "--start-on-stdin"], out,
                      start_line=True)
         conn = Connection(f"udpin:{LOOPBACK}:{gcs}", tlog=tlog)
         conn.start_heartbeat()
@@ -132,17 +142,24 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
         upload(conn, items)
         sim.release()
         deadline = time.monotonic() + opts.wall_limit_s
-        while sim.proc.poll() is None:
+        while sim.proc.poll() is None and not summary_path.exists():
             if time.monotonic() > deadline:
                 raise GroundError(f"scenario {scn.name}: the sim did not finish {scn.start_at_s + scn.flight_s:g} s "
                                   f"of sim time within {opts.wall_limit_s:g} s wall")
             if ap.proc.poll() is not None:
                 _child_failed(scn, ap)
             conn.record_raw(0.02)
+        # The sim has flown its run (its summary is written before it exits): the vehicle
+        # stops now, while the sim exits, instead of after it; its last frames are recorded.
+        ap.request_stop()
+        ap_deadline = time.monotonic() + _STOP_WAIT_S
+        while ap.proc.poll() is None and time.monotonic() < ap_deadline:
+            conn.record_raw(0.02)
         conn.record_raw(0.0)
+        flown = True
     finally:
         if sim is not None:
-            sim.stop()
+            sim.stop(ask=not flown)             # a sim that has flown its run is exiting
         ap.stop()
         if conn is not None:
             conn.close()

@@ -93,6 +93,9 @@ def test_short_scenario_flies_judges_and_repeats_exactly(tmp_path):
     reports = []
     for k in range(2):
         out = tmp_path / f"run{k}"
+        if k == 1:      # a folder used before: its old sim summary must not end the new run early
+            out.mkdir()
+            (out / "sim_summary.json").write_text('{"time_s": 99.0, "crashed": false}\n')
         assert scenario_main(["run", str(path), "--out", str(out), "--no-figures"]) == 0
         reports.append(json.loads((out / "report.json").read_text()))
         assert (out / "flight.tlog").stat().st_size > 10_000
