@@ -10,7 +10,8 @@ Owns the run, in this order (every wait bounded, every child stopped):
    the same time but held (--start-on-stdin) until
 4. the mission upload over MAVLink is done: nothing flies before it;
 5. recording every datagram the vehicle sends into DIR/flight.tlog (raw, no
-   parsing on the hot path) until the sim ends, then stopping the autopilot;
+   parsing on the hot path) until the sim has written its summary (it has flown
+   the run), then stopping the autopilot, still recording until it has exited;
 6. the report: IAE and max error per axis over [start, start + duration_s]
    (ground/report.py), crash (the sim's summary), mission completion (the last
    item reached), the achieved real-time factor, the expectations, figures.
