@@ -126,7 +126,6 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
                               "--estimator", estimator, "--autostart-at", repr(scn.start_at_s)], out)
     sim = None
     conn = None
-    flown = False
     try:
         # The sim loads (imports, configs, plant) and binds while the vehicle starts and
         # takes the mission, and only then serves: nothing flies before the upload is done.
@@ -157,10 +156,10 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
         while ap.proc.poll() is None and time.monotonic() < ap_deadline:
             conn.record_raw(0.02)
         conn.record_raw(0.0)
-        flown = True
+        sim.stop(ask=False)                     # it has flown its run and is exiting
     finally:
         if sim is not None:
-            sim.stop(ask=not flown)             # a sim that has flown its run is exiting
+            sim.stop()
         ap.stop()
         if conn is not None:
             conn.close()
