@@ -120,9 +120,9 @@ class TlogReader:
         # a third of the cost of pymavlink's parse_buffer() (7-10 against 22-25 us a frame).
         decoder = Decoder()
         header = decoder.header
-        first = _STAMP.size
-        while i + first < n:
-            start = i + first
+        stamp_len = _STAMP.size
+        while i + stamp_len < n:
+            start = i + stamp_len
             length = _frame_length(data, start)
             end = start + (length or 0)
             if length is None or end > n:
