@@ -5,22 +5,54 @@ autopilot's own data files strictly - its NOMINAL airframe
 (configs/autopilot/nominal_airframe.yaml; never the plant's), the controller's
 gains (configs/controllers/<name>.yaml), the flight-logic parameters
 (configs/autopilot/flight.yaml) and the estimator tuning
-(configs/autopilot/estimator.yaml). Default paths are found from the package's
-location, so the program works from any directory.
+(configs/autopilot/estimator.yaml). Default files are the bundled ones
+(mqshared/resources.py), so the program works from any directory and from a wheel.
+The autopilot's file reads all live here: its pure layers read no files.
 """
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 
-from autopilot.control import CONTROLLERS, load_gains
-from autopilot.estimation import ESTIMATORS, EstimatorConfig, load_estimator_config
-from autopilot.navigation import FlightParams, load_flight_params
+from autopilot.control import CONTROLLERS, gains_class
+from autopilot.estimation import ESTIMATORS, EstimatorConfig
+from autopilot.navigation import FlightParams
 from mqshared.airframe import Airframe, load_airframe
+from mqshared.resources import config_path
+from mqshared.strict_yaml import ConfigError, load_file, parse_text
 
-REPO_ROOT = Path(__file__).resolve().parents[1]
-CONFIGS = REPO_ROOT / "configs" / "autopilot"
+
+def load_gains(name: str, path: str | Path | None = None):
+    """Gains of controller ``name`` from ``path`` (default: the bundled <name>.yaml), strictly."""
+    cls = gains_class(name)
+    return load_file(Path(path) if path is not None else config_path("controllers", f"{name}.yaml"), cls)
+
+
+def load_estimator_config(path: str | Path | None = None) -> EstimatorConfig:
+    """The estimator tuning (default: the bundled estimator.yaml), strictly."""
+    return load_file(path if path is not None else config_path("autopilot", "estimator.yaml"), EstimatorConfig)
+
+
+def load_flight_params(path: str | Path | None = None) -> FlightParams:
+    """FlightParams from a YAML file whose keys are the field names (default: the bundled flight.yaml).
+
+    Strict: unknown keys, wrong types, out-of-range values AND missing keys are
+    ConfigErrors naming the file and key (the field defaults exist only so tests
+    can build variants; the file must say every value).
+    """
+    path = Path(path) if path is not None else config_path("autopilot", "flight.yaml")
+    params = load_file(path, FlightParams)
+    data = parse_text(path.read_text(), str(path))
+    for f in fields(FlightParams):
+        if f.name not in data:
+            raise ConfigError(f"{path}: {f.name}: missing key")
+    return params
+
+
+def load_nominal_airframe(path: str | Path | None = None) -> Airframe:
+    """The autopilot's NOMINAL airframe (default: the bundled nominal_airframe.yaml)."""
+    return load_airframe(path if path is not None else config_path("autopilot", "nominal_airframe.yaml"))
 
 
 @dataclass(frozen=True)
@@ -49,8 +81,8 @@ def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airfram
         raise ValueError(f"--autostart-at {autostart_at_s:g}: expected a sim time >= 0 s")
     return VehicleSettings(
         controller=controller, estimator=estimator,
-        airframe=load_airframe(airframe or CONFIGS / "nominal_airframe.yaml"),
+        airframe=load_nominal_airframe(airframe),
         gains=load_gains(controller, gains),
-        flight=load_flight_params(flight or CONFIGS / "flight.yaml"),
-        estimator_config=load_estimator_config(estimator_config or CONFIGS / "estimator.yaml"),
+        flight=load_flight_params(flight),
+        estimator_config=load_estimator_config(estimator_config),
         rate_hz=rate_hz, autostart_at_s=autostart_at_s)

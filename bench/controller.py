@@ -20,6 +20,7 @@ import numpy as np
 
 from autopilot.allocation import Allocator
 from autopilot.control import CONTROLLERS, make_controller
+from autopilot.settings import load_gains
 from autopilot.topics import Reference, StateEstimate
 from mqshared.airframe import load_airframe
 from mqshared.rotations import quat_from_euler
@@ -48,7 +49,7 @@ def inputs(n: int, seed: int = 7):
 def step_us(name: str, data) -> tuple[float, float]:
     """(lowest block median, overall median) of one step, in microseconds."""
     nominal = load_airframe(ROOT / "configs" / "autopilot" / "nominal_airframe.yaml")
-    ctl = make_controller(name, nominal)
+    ctl = make_controller(name, nominal, load_gains(name))
     alloc = Allocator(nominal)
     update, allocate = ctl.update, alloc.allocate
     clock = time.perf_counter_ns

@@ -31,7 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
-from autopilot.control import load_gains
+from autopilot.settings import load_gains
 from autopilot.settings import load_settings
 from autopilot.vehicle import Vehicle
 from ground.missions_format import load_mission

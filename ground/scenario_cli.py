@@ -1,7 +1,11 @@
 """mq-scenario: fly scripted fault-injection scenarios and judge them (console script).
 
-  mq-scenario run FILE [--out DIR] [--controller NAME] [--estimator NAME] [--speedup X] [--seed N]
-  mq-scenario table FILES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR]
+  mq-scenario run FILE|NAME [--out DIR] [--controller NAME] [--estimator NAME] [--speedup X] [--seed N]
+  mq-scenario table FILES|NAMES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR]
+  mq-scenario list
+
+A scenario is a file path or the name of a bundled one (``mq-scenario list``;
+configs/scenarios/ in the checkout, package data in a wheel), from any directory.
 
 ``run`` exits 0 when every expectation holds, 1 when one fails (or the run
 itself fails), 2 for bad input. ``table`` runs each scenario with each
@@ -21,8 +25,8 @@ from ground.interrupts import signals_interrupt
 from ground.report import AXES, UNITS
 from ground.scenario import CONTROLLERS, load_scenario
 from ground.scenario_run import RunOptions, run_scenario
+from mqshared.resources import bundled_scenarios, scenario_path
 from mqshared.strict_yaml import ConfigError
-
 
 
 def _fmt(v) -> str:
@@ -54,7 +58,7 @@ def _fmt_value(v) -> str:
 
 
 def _run(args) -> int:
-    scn, items = load_scenario(args.file)
+    scn, items = load_scenario(scenario_path(args.file))
     out = Path(args.out) if args.out else Path("runs") / scn.name
     report = run_scenario(scn, items, RunOptions(out, args.controller, args.estimator, args.speedup, args.seed,
                                                  figures=not args.no_figures))
@@ -93,7 +97,7 @@ def _table(args) -> int:
         raise ValueError("--controllers: name at least one controller")
     if bad:
         raise ValueError(f"--controllers: unknown {', '.join(bad)} (expected some of {', '.join(CONTROLLERS)})")
-    loaded = [load_scenario(f) for f in args.files]        # all bad input is found before any flight
+    loaded = [load_scenario(scenario_path(f)) for f in args.files]        # all bad input is found before any flight
     out = Path(args.out)
     rows, failed = [], False
     for scn, items in loaded:
@@ -116,6 +120,14 @@ def _table(args) -> int:
     print(md)
     print(f"table: {out / 'table.md'}, {out / 'table.json'}")
     return 1 if failed else 0
+
+
+def _list(_args) -> int:
+    """The bundled scenarios, one a line: name and the first line of its description."""
+    for name, path in bundled_scenarios().items():
+        scn, _ = load_scenario(path)
+        print(f"{name:24s} {scn.description.strip().splitlines()[0] if scn.description else ''}")
+    return 0
 
 
 class _Parser(argparse.ArgumentParser):
@@ -142,8 +154,8 @@ def _seed(text: str) -> int:
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog="mq-scenario", description="Fly fault-injection scenarios and judge them.")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    r = sub.add_parser("run", help="fly one scenario file")
-    r.add_argument("file")
+    r = sub.add_parser("run", help="fly one scenario (a file, or a bundled name: see list)")
+    r.add_argument("file", help="scenario YAML path, or the name of a bundled scenario")
     r.add_argument("--out", help="output directory (default runs/<scenario name>)")
     r.add_argument("--controller", choices=CONTROLLERS)
     r.add_argument("--estimator", choices=("ekf", "truth"))
@@ -154,6 +166,7 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("files", nargs="+")
     t.add_argument("--controllers", default=",".join(CONTROLLERS))
     t.add_argument("--out", default="runs/table")
+    sub.add_parser("list", help="the bundled scenarios, by name")
     return p
 
 
@@ -161,7 +174,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         with signals_interrupt():        # kill -INT / -TERM stop the pair as Ctrl-C does
-            return _run(args) if args.command == "run" else _table(args)
+            return {"run": _run, "table": _table, "list": _list}[args.command](args)
     except (ConfigError, ValueError) as exc:
         print(f"mq-scenario: {exc}", file=sys.stderr)
         return 2

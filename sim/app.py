@@ -1,25 +1,23 @@
 """Composition root of the sim: builds a Simulation from config files and overrides.
 
-Owns: where the default files are (resolved from the package, not the cwd),
+Owns: which bundled files are the defaults (mqshared/resources.py, not the cwd),
 and wiring plant + sensors + schedule + initial pose + seed into a Simulation.
 No sockets here (sim/link/hil.py), no argument parsing (sim/cli.py).
 """
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 
 from mqshared.airframe import Airframe
+from mqshared.resources import config_path
 from sim.config import SimConfig
 from sim.faults import FaultSchedule
 from sim.physics import make_plant
 from sim.sensors import SensorSuite
 from sim.simulation import Simulation
 
-REPO = Path(__file__).resolve().parents[1]
-DEFAULT_AIRFRAME = REPO / "configs" / "airframes" / "modified_quadrotor.yaml"
-DEFAULT_CONFIG = REPO / "configs" / "sim" / "default.yaml"
+DEFAULT_AIRFRAME = config_path("airframes", "modified_quadrotor.yaml")
+DEFAULT_CONFIG = config_path("sim", "default.yaml")
 
 
 def build_simulation(config: SimConfig, airframe: Airframe, model: str = "rigid",

@@ -21,6 +21,7 @@ import numpy as np
 
 from autopilot.allocation import Allocator, AllocatorConfig
 from autopilot.control import make_controller
+from autopilot.settings import load_gains
 from autopilot.topics import Reference, StateEstimate, Wrench
 from mqshared.airframe import load_airframe
 from mqshared.rotations import euler_from_quat, euler_rates_from_body_rates
@@ -113,7 +114,7 @@ def fly(controller: str = "at2fbc", reference=task1_reference, t_end_s: float = 
     """Fly ``controller`` (a name) from rest at ``start_p_W_m`` (airborne, trimmed, iff z < 0);
     ``estimate(truth) -> StateEstimate`` is what the controller sees (default: exact truth)."""
     nominal = load_airframe(NOMINAL_AIRFRAME)
-    ctl = make_controller(controller, nominal, gains)
+    ctl = make_controller(controller, nominal, gains if gains is not None else load_gains(controller))
     alloc = Allocator(nominal, allocator_config)
     plant = make_plant(model, load_airframe(PLANT_AIRFRAME), dt_s=physics_dt_s)
     airborne = start_p_W_m[2] < 0.0

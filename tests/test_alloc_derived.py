@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from autopilot.allocation import Allocator, AllocatorConfig
-from autopilot.control import REPO_ROOT
+from conftest import ROOT as REPO_ROOT
 from autopilot.topics import Wrench
 from mqshared.airframe import load_airframe
 

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from autopilot.allocation import Allocator, AllocatorConfig
-from autopilot.control import REPO_ROOT
+from conftest import ROOT as REPO_ROOT
 from autopilot.topics import Wrench
 from mqshared.airframe import YAW_SIGN, load_airframe
 from sim.physics import effectiveness_matrix

@@ -15,6 +15,12 @@ PURE = (
     "mqshared/rotations.py", "mqshared/geo.py", "sim/simulation.py", "sim/config.py",
 )
 IMPURE_MODULES = {"pymavlink", "socket", "time", "threading", "asyncio", "select", "subprocess"}
+# The layers that compute a flight read no files either: each program's settings/wiring module loads
+# their data (autopilot/settings.py, sim/app.py) and hands them frozen dataclasses.
+NO_FILES = ("autopilot/control", "autopilot/allocation", "autopilot/estimation", "autopilot/navigation",
+            "autopilot/mission", "sim/physics")
+FILE_MODULES = {"pathlib", "io", "os", "shutil", "glob", "importlib", "tempfile", "mqshared.resources"}
+FILE_CALLS = {"open", "read_text", "read_bytes", "write_text", "write_bytes", "load_file", "load_airframe"}
 
 
 def imported_roots(path: Path) -> set[str]:
@@ -59,6 +65,37 @@ def test_pure_layers_do_no_io(rel):
         if hits or prints:
             bad.append(f"{f.relative_to(ROOT)}: imports {sorted(hits)} prints at {prints}")
     assert not bad, bad
+
+
+def file_access(source: str) -> list[str]:
+    """Imports of file-handling modules and calls that read or write files, by line."""
+    bad = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            bad += [f"line {node.lineno}: import {a.name}" for a in node.names
+                    if a.name in FILE_MODULES or a.name.split(".")[0] in FILE_MODULES]
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            names = {a.name for a in node.names}
+            if node.module in FILE_MODULES or node.module.split(".")[0] in FILE_MODULES or names & FILE_CALLS:
+                bad.append(f"line {node.lineno}: from {node.module} import {', '.join(sorted(names))}")
+        elif isinstance(node, ast.Call):
+            name = getattr(node.func, "id", None) or getattr(node.func, "attr", None)
+            if name in FILE_CALLS:
+                bad.append(f"line {node.lineno}: {name}()")
+    return bad
+
+
+@pytest.mark.parametrize("rel", NO_FILES)
+def test_pure_layers_read_no_files(rel):
+    bad = [f"{f.relative_to(ROOT)} {v}" for f in py_files(rel) for v in file_access(f.read_text())]
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("source", ["from pathlib import Path\n", "import os.path\n", "x = open('f')\n",
+                                    "p.read_text()\n", "from mqshared.strict_yaml import load_file\n",
+                                    "from mqshared.resources import config_path\n"])
+def test_file_checker_sees_each_kind(source):
+    assert file_access(source)
 
 
 def test_checker_sees_a_violation(tmp_path):

@@ -13,7 +13,9 @@ import numpy as np
 import pytest
 
 import closed_loop as cl
-from autopilot.control import REPO_ROOT, load_gains, make_controller
+from autopilot.control import make_controller
+from autopilot.settings import load_gains
+from conftest import ROOT as REPO_ROOT
 from autopilot.topics import Reference, StateEstimate
 from mqshared.airframe import load_airframe
 from mqshared.rotations import quat_from_euler

@@ -10,7 +10,7 @@ import pytest
 
 import closed_loop as cl
 from autopilot.allocation import AllocatorConfig
-from autopilot.control import load_gains
+from autopilot.settings import load_gains
 
 STEPS = [("x", 1.0), ("y", 1.0), ("z", -1.0), ("psi", 0.2)]
 

@@ -7,7 +7,9 @@ import sys
 
 import pytest
 
-from autopilot.control import CONTROLLERS, REPO_ROOT, gains_class, load_gains, make_controller
+from autopilot.control import CONTROLLERS, gains_class, make_controller
+from autopilot.settings import load_gains
+from conftest import ROOT as REPO_ROOT
 from autopilot.topics import Reference, StateEstimate, Wrench
 from mqshared.airframe import load_airframe
 from mqshared.params import ParamStore, apply_to_dataclass, specs_from_dataclass
@@ -44,7 +46,7 @@ def test_every_gain_is_a_documented_parameter(name):
 
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_hover_equilibrium_and_reset(name):
-    ctl = make_controller(name, NOMINAL)
+    ctl = make_controller(name, NOMINAL, load_gains(name))
     assert ctl.name == name
     est, ref = hover()
     u = None
@@ -59,7 +61,7 @@ def test_hover_equilibrium_and_reset(name):
 
 
 def test_at2fbc_reset_clears_and_set_gains_keeps_adaptation():
-    ctl = make_controller("at2fbc", NOMINAL)
+    ctl = make_controller("at2fbc", NOMINAL, load_gains("at2fbc"))
     est, ref = hover()
     moved = dataclasses.replace(ref, p_W_m=(0.5, -0.3, -3.2), yaw_rad=0.3)
     for k in range(100):
@@ -78,7 +80,7 @@ def test_at2fbc_reset_clears_and_set_gains_keeps_adaptation():
 
 
 def test_deterministic():
-    a, b = make_controller("at2fbc", NOMINAL), make_controller("at2fbc", NOMINAL)
+    a, b = (make_controller("at2fbc", NOMINAL, load_gains("at2fbc")) for _ in range(2))
     est, ref = hover()
     ref = dataclasses.replace(ref, p_W_m=(1.0, 0.0, -3.0))
     assert [a.update(k * 0.004, 0.004, est, ref) for k in range(30)] == \
@@ -93,7 +95,7 @@ def test_table1_file_is_the_paper(tmp_path):
 
 @pytest.mark.timeout(60)
 def test_default_path_does_not_depend_on_cwd(tmp_path):
-    code = "from autopilot.control import load_gains; print(load_gains('pid').pos_p_xy)"
+    code = "from autopilot.settings import load_gains; print(load_gains('pid').pos_p_xy)"
     out = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True,
                          env={**os.environ, "PYTHONPATH": str(REPO_ROOT)}, timeout=60)
     assert out.returncode == 0, out.stderr
@@ -124,6 +126,6 @@ def test_at2fbc_refuses_non_hurwitz_surfaces():
 
 def test_names_and_gain_types_are_checked():
     with pytest.raises(ValueError, match="unknown controller"):
-        make_controller("lqr", NOMINAL)
+        make_controller("lqr", NOMINAL, load_gains("pid"))
     with pytest.raises(ValueError, match="gains must be"):
         make_controller("bc", NOMINAL, load_gains("pid"))

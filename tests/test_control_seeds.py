@@ -13,7 +13,7 @@ import sys
 
 import pytest
 
-from autopilot.control import REPO_ROOT
+from conftest import ROOT as REPO_ROOT
 
 _spec = importlib.util.spec_from_file_location("task1_seeds", REPO_ROOT / "bench" / "task1_seeds.py")
 task1_seeds = importlib.util.module_from_spec(_spec)

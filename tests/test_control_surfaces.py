@@ -10,7 +10,9 @@ import dataclasses
 import numpy as np
 import pytest
 
-from autopilot.control import REPO_ROOT, load_gains, make_controller
+from autopilot.control import make_controller
+from autopilot.settings import load_gains
+from conftest import ROOT as REPO_ROOT
 from autopilot.topics import Reference, StateEstimate
 from mqshared.airframe import load_airframe
 from mqshared.rotations import quat_from_euler

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from autopilot.estimation import load_estimator_config
+from autopilot.settings import load_estimator_config
 from autopilot.estimation.attitude import (TILT_GRAVITY, TILT_NONE, AttitudeFilter,
                                            attitude_from_vectors)
 from mqshared.rotations import euler_from_quat, quat_from_euler, quat_multiply

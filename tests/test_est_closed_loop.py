@@ -26,7 +26,8 @@ import pytest
 
 from autopilot.allocation import Allocator
 from autopilot.control import make_controller
-from autopilot.estimation import load_estimator_config, make_estimator
+from autopilot.estimation import make_estimator
+from autopilot.settings import load_estimator_config, load_gains
 from autopilot.topics import GpsSample, GroundTruth, Reference, SensorSample
 from mqshared.airframe import load_airframe
 from sim.config import load_sim_config
@@ -53,7 +54,7 @@ def fly_task1(estimator: str, seed: int = 1):
     suite = SensorSuite(sim.sensors, sim.home, np.random.default_rng(seed))
     est = make_estimator(estimator, load_estimator_config("configs/autopilot/estimator.yaml"))
     nominal = load_airframe("configs/autopilot/nominal_airframe.yaml")
-    ctl, alloc = make_controller("at2fbc", nominal, None), Allocator(nominal)
+    ctl, alloc = make_controller("at2fbc", nominal, load_gains("at2fbc")), Allocator(nominal)
     plant = make_plant("rigid", load_airframe("configs/airframes/modified_quadrotor.yaml"), 0.001)
     plant.reset()
     cmd, rows = (0.0,) * 6, []

@@ -3,8 +3,8 @@ import dataclasses
 
 import pytest
 
-from autopilot.estimation import (DEFAULT_ESTIMATOR, ESTIMATORS, EstimatorConfig,
-                                  load_estimator_config, make_estimator)
+from autopilot.estimation import DEFAULT_ESTIMATOR, ESTIMATORS, EstimatorConfig, make_estimator
+from autopilot.settings import load_estimator_config
 from mqshared.params import ParamStore, apply_to_dataclass, specs_from_dataclass
 from mqshared.strict_yaml import ConfigError
 

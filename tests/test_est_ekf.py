@@ -18,7 +18,8 @@ import functools
 import numpy as np
 import pytest
 
-from autopilot.estimation import SensorEstimator, load_estimator_config, make_estimator
+from autopilot.estimation import SensorEstimator, make_estimator
+from autopilot.settings import load_estimator_config
 from test_est_synthetic import (HOVER, RECTANGLE, REST_S, TILTED, YAW_TURN, errors, fly,
                                 record, tilt_and_yaw_error_deg)
 

@@ -10,7 +10,8 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from autopilot.estimation import TruthEstimator, load_estimator_config, make_estimator
+from autopilot.estimation import TruthEstimator, make_estimator
+from autopilot.settings import load_estimator_config
 from autopilot.topics import GroundTruth
 from mqshared.rotations import euler_rates_from_body_rates, quat_from_euler
 from test_est_synthetic import HOME, RECTANGLE, fly, record

@@ -3,47 +3,65 @@
 The closed loop amplifies a last-bit difference in y or alpha into a different
 flight (measured: a 1e-15 relative change of y moves the Task 1 IAE by up to
 7 %), so the speed-ups must not change one rounding. ``plain`` below is the
-bank's original formulation, written out with fresh arrays: exponents
-u @ B + const, firings exp(.), consequents [theta; -theta] sorted per row,
-prefix sums by one matmul with the switch-point matrix, the smallest
-candidate, normalised weights, alpha = (xi_L + xi_R) / 2.
+algorithm in plain Python floats, rule by rule, in the order the bank promises
+(and which no CPU feature can change): membership math.exp(k (u - c)^2), the
+rule firing their product input by input, consequents [theta; -theta] sorted
+stably per row, running sums left to right, the smallest candidate, normalised
+weights, alpha = (xi_L + xi_R) / 2.
 """
+import itertools
+import math
+
 import numpy as np
 import pytest
 
 from autopilot.control.fuzzy import IT2FuzzyBank
 
 
+def _left_end(f, t, rho):
+    """One left-end problem: weights f (lower) or (1 + rho) f (upper), consequents t."""
+    order = sorted(range(len(t)), key=t.__getitem__)
+    tot_f = tot_ft = 0.0
+    run_f, run_ft = [], []
+    for j in order:
+        tot_f += f[j]
+        tot_ft += f[j] * t[j]
+        run_f.append(tot_f)
+        run_ft.append(tot_ft)
+    den = [tot_f] + [rho * v + tot_f for v in run_f]
+    num = [tot_ft] + [rho * v + tot_ft for v in run_ft]
+    cand = [a / b for a, b in zip(num, den)]
+    best = min(range(len(cand)), key=cand.__getitem__)
+    y = cand[best]
+    w = [f[j] * ((1.0 + rho) if t[j] < y else 1.0) / den[best] for j in range(len(t))]
+    return y, w
+
+
 def plain(scales, n_mf, sigma, lower_ratio, x, theta):
-    """y (C,) and alpha (C, N) exactly as the bank computed them before it was buffered."""
+    """y (C,) and alpha (C, N) by the bank's algorithm in plain floats."""
     scales = np.asarray(scales, dtype=float)
     c, n_in = scales.shape
-    n = n_mf ** n_in
     k = -0.5 / (sigma * sigma)
-    cen = np.linspace(-1.0, 1.0, n_mf)[np.indices((n_mf,) * n_in).reshape(n_in, -1).T]
-    b = np.zeros((c * n_in, c * n))
-    for ch in range(c):
-        b[ch * n_in:(ch + 1) * n_in, ch * n:(ch + 1) * n] = -2.0 * k * cen.T
-    b2 = np.hstack((b, b))
-    const = np.tile(k * (cen * cen).sum(axis=1), c)
-    const2 = np.concatenate((const, const))
+    cen = np.linspace(-1.0, 1.0, n_mf).tolist()
     rho = 1.0 / lower_ratio ** n_in - 1.0
-    tri = 1.0 + rho * np.triu(np.ones((n, n + 1)), k=1)
-    u = np.minimum(np.maximum(np.ravel(x) * (1.0 / scales).ravel(), -1.0), 1.0)
-    f2 = np.exp(u @ b2 + const2).reshape(2 * c, n)
-    t2 = (theta * np.array([1.0, -1.0])[:, None, None]).reshape(2 * c, n)
-    flat = t2.argsort(axis=1) + (np.arange(2 * c) * n)[:, None]
-    fs = f2.take(flat)
-    pref = np.vstack((fs, fs * t2.take(flat))) @ tri
-    den = pref[:2 * c]
-    cand = pref[2 * c:] / den
-    best = cand.argmin(axis=1) + np.arange(2 * c) * (n + 1)
-    y2 = cand.take(best)
-    w = f2 * (1.0 + rho * (t2 < y2[:, None]))
-    w /= den.take(best)[:, None]
-    alpha = w[:c] + w[c:]
-    alpha *= 0.5
-    return 0.5 * (y2[:c] - y2[c:]), alpha
+    inv = (1.0 / scales).ravel().tolist()
+    u = [min(max(v * s, -1.0), 1.0) for v, s in zip(np.ravel(x).tolist(), inv)]
+    ys, alphas = [], []
+    for ch in range(c):
+        mu = [[math.exp(k * (u[ch * n_in + i] - cm) * (u[ch * n_in + i] - cm)) for cm in cen]
+              for i in range(n_in)]
+        f = []
+        for idx in itertools.product(range(n_mf), repeat=n_in):   # first input slowest
+            v = mu[0][idx[0]]
+            for i in range(1, n_in):
+                v = v * mu[i][idx[i]]
+            f.append(v)
+        th = theta[ch].tolist()
+        y_l, w_l = _left_end(f, th, rho)
+        neg_y_r, w_r = _left_end(f, [-v for v in th], rho)
+        ys.append(0.5 * (y_l - neg_y_r))
+        alphas.append([(a + b) * 0.5 for a, b in zip(w_l, w_r)])
+    return np.array(ys), np.array(alphas)
 
 
 def same_bits(a, b) -> bool:

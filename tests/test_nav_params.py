@@ -3,7 +3,8 @@ from pathlib import Path
 
 import pytest
 
-from autopilot.navigation import FlightParams, load_flight_params
+from autopilot.navigation import FlightParams
+from autopilot.settings import load_flight_params
 from mqshared.params import ParamStore, apply_to_dataclass, specs_from_dataclass
 from mqshared.strict_yaml import ConfigError
 

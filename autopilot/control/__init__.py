@@ -1,9 +1,9 @@
 """The autopilot's controllers: AT2FBC (the paper's) and four baselines, chosen by name.
 
-Start here. ``make_controller(name, airframe, gains=None)`` builds one of
+Start here. ``make_controller(name, airframe, gains)`` builds one of
 CONTROLLERS from the autopilot's NOMINAL airframe and a frozen gains dataclass
-(``load_gains(name)`` reads configs/controllers/<name>.yaml strictly). Every
-controller has the same shape:
+(autopilot/settings.py ``load_gains(name)`` reads configs/controllers/<name>.yaml
+strictly; this package reads no files). Every controller has the same shape:
 
     update(t_s, dt_s, est: StateEstimate, ref: Reference) -> Wrench   # U1..U4 of Eq. (3)
     adapt()                     # the last update()'s adaptive-law step (AT2FBC), off the
@@ -23,11 +23,9 @@ Must not: import pymavlink, sockets or clocks, or print.
 """
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Protocol
 
 from mqshared.airframe import Airframe
-from mqshared.strict_yaml import load_file
 from autopilot.control.at2fbc import AT2FBC, AT2FBCGains
 from autopilot.control.backstepping import BCGains, Backstepping
 from autopilot.control.common import Nominal
@@ -44,10 +42,6 @@ _KINDS = {
     "gfdtsmc": (GFDTSMC, GFDTSMCGains),
     "pid": (CascadedPID, PIDGains),
 }
-# The repository root, from this package's location (not the working directory).
-REPO_ROOT = Path(__file__).resolve().parents[2]
-GAINS_DIR = REPO_ROOT / "configs" / "controllers"
-
 
 class Controller(Protocol):
     name: str
@@ -73,20 +67,12 @@ def gains_class(name: str) -> type:
     return _kind(name)[1]
 
 
-def load_gains(name: str, path: str | None = None):
-    """Gains of ``name`` from ``path`` (default configs/controllers/<name>.yaml), strictly."""
-    cls = _kind(name)[1]
-    return load_file(Path(path) if path is not None else GAINS_DIR / f"{name}.yaml", cls)
-
-
-def make_controller(name: str, airframe: Airframe, gains=None) -> Controller:
-    """Controller ``name`` for the NOMINAL ``airframe``; gains default to the config file."""
+def make_controller(name: str, airframe: Airframe, gains) -> Controller:
+    """Controller ``name`` for the NOMINAL ``airframe`` with ``gains`` (its gains dataclass)."""
     ctor, cls = _kind(name)
-    if gains is None:
-        gains = load_gains(name)
-    elif not isinstance(gains, cls):
+    if not isinstance(gains, cls):
         raise ValueError(f"{name}: gains must be {cls.__name__}, got {type(gains).__name__}")
     return ctor(Nominal.from_airframe(airframe), gains)
 
 
-__all__ = ["CONTROLLERS", "Controller", "gains_class", "load_gains", "make_controller", "REPO_ROOT"]
+__all__ = ["CONTROLLERS", "Controller", "gains_class", "make_controller"]

@@ -335,7 +335,7 @@ class AT2FBC:
         sigma-modification does. M0_i = 0 is sigma-modification itself."""
         full = dt_s * self._decay_theta
         leak = self._leak
-        for i, sq in enumerate(np.einsum("ij,ij->i", th, th).tolist()):
+        for i, sq in enumerate((th * th).sum(axis=1).tolist()):
             r = math.sqrt(sq) * self._inv_m0[i] - 1.0 if sq > 0.0 else -1.0
             leak[i, 0] = 1.0 if r <= 0.0 else 1.0 - full * (r if r < 1.0 else 1.0)
         th *= leak

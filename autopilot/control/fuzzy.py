@@ -26,11 +26,17 @@ reduction.
   underflow or a caller's arrays), y = 0 and alpha = 0: the fuzzy term then
   contributes nothing and its adaptation stops, instead of producing NaN.
 
+- Same bits on every CPU: no BLAS call (matrix products) and no numpy
+  transcendental (np.exp is SIMD-dispatched per CPU); the exponentials are Python's
+  math.exp, the prefix sums np.cumsum (sequential), the rest elementwise IEEE
+  arithmetic (tests/test_determinism.py checks the module's source for both).
+
 Units: inputs in the caller's units (scales carry the same units), outputs in
 the units of theta. Must not: import pymavlink, sockets or clocks, or print.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,9 +52,16 @@ class KMResult:
     xi_r: np.ndarray      # (C, N)
 
 
-def _prefix_matrix(n: int) -> np.ndarray:
-    """T with (x @ T)[k] = sum of x[:k], k = 0..n (a cumulative sum as a matmul)."""
-    return np.triu(np.ones((n, n + 1)), k=1)
+def _exp(a: np.ndarray) -> np.ndarray:
+    """Elementwise exp through math.exp (np.exp's result depends on the CPU's SIMD)."""
+    return np.array([math.exp(v) for v in a.ravel().tolist()]).reshape(a.shape)
+
+
+def _prefix_sums(x: np.ndarray) -> np.ndarray:
+    """(rows, n+1) with [:, k] = sum of x[:, :k], summed left to right (np.cumsum)."""
+    out = np.zeros((x.shape[0], x.shape[1] + 1))
+    np.cumsum(x, axis=1, out=out[:, 1:])
+    return out
 
 
 def km_reduce(theta, f_lo, f_hi) -> KMResult:
@@ -64,7 +77,7 @@ def km_reduce(theta, f_lo, f_hi) -> KMResult:
     order = np.argsort(theta, axis=1, kind="stable")
     rows = np.arange(c)[:, None]
     th, lo_s, hi_s = theta[rows, order], lo[rows, order], hi[rows, order]
-    res = _switch_points(th, lo_s, hi_s, _prefix_matrix(n))
+    res = _switch_points(th, lo_s, hi_s)
     y_l, y_r, w_l, w_r = res
     xi_l = np.empty_like(w_l)
     xi_r = np.empty_like(w_r)
@@ -73,11 +86,11 @@ def km_reduce(theta, f_lo, f_hi) -> KMResult:
     return KMResult(y_l, y_r, xi_l, xi_r)
 
 
-def _switch_points(th, lo, hi, tri):
+def _switch_points(th, lo, hi):
     """End points and normalised weights for consequents sorted along axis 1."""
     c, n = th.shape
     g = hi - lo
-    pref = np.concatenate((g, g * th)) @ tri            # (2C, N+1)
+    pref = _prefix_sums(np.concatenate((g, g * th)))   # (2C, N+1)
     pg, pgt = pref[:c], pref[c:]
     tl = lo.sum(axis=1)[:, None]
     tlt = (lo * th).sum(axis=1)[:, None]
@@ -117,13 +130,12 @@ class IT2FuzzyBank:
     firing interval is [r f, f] with one r = lower_ratio**n_inputs, and the
     right end point of theta is minus the left end point of -theta. So the
     four channels and both end points are eight rows of ONE left-end problem,
-    sorted once and prefix-summed with one matmul. Firings are used up to a
-    positive factor per channel (exp of the common sum of squared inputs),
-    which cancels in every normalised quantity; ``upper_firing`` gives the
-    true values. sigma >= 0.1 and n_inputs <= 3 keep every exponent within
-    +-450, so nothing overflows or underflows to 0 and a rule always fires.
+    sorted once and prefix-summed once. The firing f of a rule is the product,
+    input by input in order, of the n_mf * n_inputs membership values per channel
+    (math.exp of k (u - c)^2, k = -1 / (2 sigma^2)); sigma >= 0.1 and n_inputs <= 3
+    keep each product above exp(-600), so a rule always fires and nothing underflows.
     Every step writes into arrays allocated here (a numpy call costs ~0.5 us
-    whatever its size, an allocation more): ~20 calls per evaluation.
+    whatever its size, an allocation more): ~25 calls per evaluation.
     """
 
     def __init__(self, scales, n_mf: int = 5, sigma: float = 0.25, lower_ratio: float = 0.8):
@@ -143,26 +155,22 @@ class IT2FuzzyBank:
         self.inv_scales = tuple((1.0 / scales).ravel().tolist())
         k = -0.5 / (self.sigma * self.sigma)
         self._k = k
-        # Rule j uses MF index grid[j, i] on input i (first input slowest).
-        grid = np.indices((n_mf,) * n_in).reshape(n_in, -1).T
-        cen = self.centres[grid]                          # (N, n_in)
-        # exponent_cj = k sum_i (u_ci - c_ji)^2 = (common in c) - 2k u_c.c_j + k |c_j|^2
-        b = np.zeros((c * n_in, c * n))
-        for ch in range(c):
-            b[ch * n_in:(ch + 1) * n_in, ch * n:(ch + 1) * n] = -2.0 * k * cen.T
-        const = np.tile(k * (cen * cen).sum(axis=1), c)
-        # Exponents of both end rows in one product: [u, 1] @ [[b, b], [const, const]].
-        self._b2 = np.vstack((np.hstack((b, b)), np.concatenate((const, const))))
+        self._centres = tuple(self.centres.tolist())
         r = self.lower_ratio ** n_in
         # Upper firings are 1/r times the lower ones: weights f (lower) or f/r (upper).
         self._rho = 1.0 / r - 1.0
-        self._tri = 1.0 + self._rho * _prefix_matrix(n)
         self._facs = np.array([1.0, 1.0 + self._rho])     # weight factor of a lower / upper rule
         # Work arrays and the views of them each step uses: a numpy call on small
         # arrays costs ~0.3 us (more from a cold cache), plus ~0.4 us to allocate its
         # result or to broadcast, so the steps write into these and share calls.
-        self._f2 = np.empty((2 * c, n))                    # firings (up to a factor), both end rows
-        self._e = self._f2.reshape(-1)
+        self._f2 = np.empty((2 * c, n))                    # firings, both end rows
+        self._mu = np.empty((c, n_in, n_mf))               # membership values
+        self._mu_flat = self._mu.reshape(-1)
+        # f2 as (2, C, n_mf, .., n_mf): rule index j1 * n_mf + j2 (first input slowest) in C order,
+        # and the membership of input i broadcast along every other input's axis.
+        self._f_grid = self._f2.reshape((2, c) + (n_mf,) * n_in)
+        self._mu_axes = [self._mu[:, i].reshape((c,) + (1,) * i + (n_mf,) + (1,) * (n_in - 1 - i))
+                         for i in range(n_in)]
         self._t2 = np.zeros((2, c, n))                     # [+theta (y_L rows); -theta (y_R rows)]
         self.theta = self._t2[0]
         self._t2_rows = self._t2.reshape(2 * c, n)
@@ -171,7 +179,10 @@ class IT2FuzzyBank:
         self._buf = np.empty((4 * c, n))                   # [f; f t2] in sorted order
         self._fs, self._fts = self._buf[:2 * c], self._buf[2 * c:]
         self._ts = np.empty((2 * c, n))
+        self._cs = np.empty((4 * c, n))                    # running sums of _buf
+        self._total = self._cs[:, -1:]
         self._pref = np.empty((4 * c, n + 1))              # [den; num] per switch point
+        self._pref_0, self._pref_k = self._pref[:, :1], self._pref[:, 1:]
         self._den, self._num = self._pref[:2 * c], self._pref[2 * c:]
         self._cand = np.empty((2 * c, n + 1))
         self._off_cand = np.arange(2 * c) * (n + 1)
@@ -195,7 +206,7 @@ class IT2FuzzyBank:
         u = self.normalise(x)
         grid = np.indices((self.n_mf,) * self.n_inputs).reshape(self.n_inputs, -1)
         d = u[:, :, None] - self.centres[grid][None, :, :]   # (C, n_inputs, N)
-        return np.exp(self._k * (d * d).sum(axis=1))
+        return _exp(self._k * (d * d).sum(axis=1))
 
     def lower_firing(self, x) -> np.ndarray:
         """Lower firing: product of lower MFs = lower_ratio**n_inputs x upper."""
@@ -227,21 +238,24 @@ class IT2FuzzyBank:
         so y_i = 0.5 * (ends[i] - ends[i + C]); alpha2 = 2 alpha = xi_L + xi_R, (C, N),
         the bank's own buffer, overwritten by the next call (scale it in place).
         """
-        e = self._e
-        np.array([*u, 1.0]).dot(self._b2, out=e)
-        np.exp(e, out=e)
+        self._firings(u)
         f2, t2 = self._f2, self._t2_rows
         if theta is not self.theta:
             np.copyto(self.theta, theta)
         np.negative(self.theta, out=self._t2[1])
         idx = self._idx
-        np.add(t2.argsort(axis=1), self._off_rules, out=idx)
+        np.add(t2.argsort(axis=1, kind="stable"), self._off_rules, out=idx)
         fs, fts = self._fs, self._fts
         f2.take(idx, out=fs, mode="clip")
         t2.take(idx, out=self._ts, mode="clip")
         np.multiply(fs, self._ts, out=fts)
-        # Row k of pref: weighted sums with the k smallest sorted rules upper.
-        self._buf.dot(self._tri, out=self._pref)
+        # Row k of pref: weighted sums with the k smallest sorted rules upper,
+        # total + rho * (sum of the first k), from one left-to-right running sum.
+        cs = self._cs
+        np.cumsum(self._buf, axis=1, out=cs)
+        np.copyto(self._pref_0, self._total)
+        np.multiply(cs, self._rho, out=self._pref_k)
+        np.add(self._pref_k, self._total, out=self._pref_k)
         cand = self._cand
         np.divide(self._num, self._den, out=cand)
         best = self._best
@@ -257,3 +271,16 @@ class IT2FuzzyBank:
         np.divide(w, self._dsel_col, out=w)
         np.add(self._w_l, self._w_r, out=self._alpha2)
         return self._y2.tolist(), self._alpha2
+
+    def _firings(self, u) -> None:
+        """Firings of every rule into both halves of _f2: per channel, the product over
+        inputs (in order) of the membership values math.exp(k (u - c)^2)."""
+        k, exp, cen = self._k, math.exp, self._centres
+        self._mu_flat[:] = [exp(k * (v - cm) * (v - cm)) for v in u for cm in cen]
+        grid, axes = self._f_grid, self._mu_axes
+        if len(axes) == 1:
+            np.copyto(grid, axes[0])
+            return
+        np.multiply(axes[0], axes[1], out=grid)
+        for mu in axes[2:]:
+            np.multiply(grid, mu, out=grid)

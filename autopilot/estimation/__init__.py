@@ -22,7 +22,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from autopilot.estimation.config import EstimatorConfig, load_estimator_config
+from autopilot.estimation.config import EstimatorConfig
 from autopilot.estimation.ekf import SensorEstimator
 from autopilot.estimation.truth import TruthEstimator
 from autopilot.topics import GpsSample, GroundTruth, SensorSample, StateEstimate
@@ -64,4 +64,4 @@ def make_estimator(name: str, config: EstimatorConfig) -> Estimator:
 
 
 __all__ = ["ESTIMATORS", "DEFAULT_ESTIMATOR", "Estimator", "EstimatorConfig", "SensorEstimator",
-           "TruthEstimator", "load_estimator_config", "make_estimator"]
+           "TruthEstimator", "make_estimator"]

@@ -1,4 +1,4 @@
-"""Tuning of the sensor estimator, strict-loaded from configs/autopilot/estimator.yaml.
+"""Tuning of the sensor estimator (configs/autopilot/estimator.yaml, loaded by autopilot/settings.py).
 
 Owns: the frozen EstimatorConfig. Fields whose metadata carries "param" are
 runtime-tunable (mqshared.params.specs_from_dataclass makes EKF_* MAVLink
@@ -12,9 +12,6 @@ Must not: import pymavlink, sockets or clocks, or print.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from pathlib import Path
-
-from mqshared.strict_yaml import load_file
 
 
 def _p(param: str, lo: float, hi: float, unit: str, doc: str):
@@ -76,7 +73,3 @@ class EstimatorConfig:
     pos_valid_timeout_s: float = _p("EKF_POS_TOUT", 0.5, 600.0, "s",
                                     "estimate reported invalid after this long without GPS")
 
-
-def load_estimator_config(path: str | Path) -> EstimatorConfig:
-    """Load the estimator tuning strictly (unknown or missing keys raise ConfigError)."""
-    return load_file(path, EstimatorConfig)

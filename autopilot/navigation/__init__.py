@@ -6,7 +6,7 @@ flight_params.py for the parameters.
 
 Must not: import pymavlink, sockets or clocks, or print.
 """
-from autopilot.navigation.flight_params import FlightParams, load_flight_params
+from autopilot.navigation.flight_params import FlightParams
 from autopilot.navigation.navigator import Navigator, Speeds
 from autopilot.navigation.steps import (
     MissionError,
@@ -22,7 +22,7 @@ from autopilot.navigation.steps import (
 )
 
 __all__ = [
-    "FlightParams", "load_flight_params", "Navigator", "Speeds",
+    "FlightParams", "Navigator", "Speeds",
     "MissionError", "Step", "StepKind", "check_speed", "is_home_marker", "item_ned",
     "land_steps", "mission_steps", "rtl_steps", "takeoff_steps",
 ]

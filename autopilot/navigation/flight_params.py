@@ -2,8 +2,8 @@
 
 Owns: FlightParams, one frozen dataclass whose fields carry MAVLink parameter
 metadata ({"param", "min", "max", "unit", "doc"}), so that
-``mqshared.params.specs_from_dataclass(FlightParams)`` publishes them, and
-``load_flight_params`` for the defaults in configs/autopilot/flight.yaml.
+``mqshared.params.specs_from_dataclass(FlightParams)`` publishes them (the
+defaults are configs/autopilot/flight.yaml, loaded by autopilot/settings.py).
 Names follow PX4 where PX4 has the same quantity (MIS_TAKEOFF_ALT is what MAVSDK
 reads for takeoff). Altitudes are metres above home, speeds m/s, times s: sim
 time, except COM_DL_LOSS_T, which is wall time (a person is on the other side).
@@ -12,12 +12,7 @@ Must not: import pymavlink, sockets or clocks, or print.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields
-from pathlib import Path
-
-from mqshared.strict_yaml import ConfigError, load_file, parse_text
-
-DEFAULT_PATH = Path("configs/autopilot/flight.yaml")
+from dataclasses import dataclass, field
 
 
 def _p(param: str, lo: float, hi: float, unit: str, doc: str) -> dict:
@@ -60,17 +55,3 @@ class FlightParams:
     takeoff_clear_alt_m: float = field(default=0.3, metadata=_p(
         "LNDMC_TKO_ALT", 0.05, 5.0, "m", "Climb above the takeoff point that ends the takeoff state"))
 
-
-def load_flight_params(path: str | Path = DEFAULT_PATH) -> FlightParams:
-    """FlightParams from a YAML file whose keys are the field names.
-
-    Strict: unknown keys, wrong types, out-of-range values AND missing keys are
-    ConfigErrors naming the file and key (the field defaults exist only so tests
-    can build variants; the file must say every value).
-    """
-    params = load_file(path, FlightParams)
-    data = parse_text(Path(path).read_text(), str(path))
-    for f in fields(FlightParams):
-        if f.name not in data:
-            raise ConfigError(f"{path}: {f.name}: missing key")
-    return params
