@@ -10,7 +10,11 @@ load, and the constant layout facts of DESIGN 2:
 - each rotor pushes along -z_B (FRD) with thrust K_t,i W_i^2 and exerts a
   reaction torque about z_B of YAW_SIGN[i] K_d,i W_i^2, so that Eq. (3) reads
   U2 = l Kt (W1^2 - W3^2), U3 = l Kt (W4^2 - W2^2),
-  U4 = Kd (-W1^2 + W2^2 - W3^2 + W4^2) + K'd (W5^2 - W6^2).
+  U4 = Kd (-W1^2 + W2^2 - W3^2 + W4^2) + K'd (W5^2 - W6^2);
+- each rotor spins with SPIN sign s_i (its angular momentum JH W_i s_i along +z_B).
+  Physically a reaction torque opposes the spin, s_i = -YAW_SIGN[i] (the default,
+  SPIN_SIGN_PHYSICAL); the paper's Eq. (2) writes the pair's signs the other way
+  (SPIN_SIGN_EQ2), which a nominal airframe may state to match the paper plant.
 
 Frames: FRD body. Units: SI, suffixed on every key.
 Must not: import pymavlink, sockets or clocks, or print.
@@ -28,6 +32,9 @@ N_ROTORS = 6
 YAW_SIGN = (-1.0, 1.0, -1.0, 1.0, 1.0, -1.0)
 # Unit position of each rotor in the body xy-plane, times arm_length_m (FRD).
 ROTOR_XY_UNIT = ((0.0, -1.0), (-1.0, 0.0), (0.0, 1.0), (1.0, 0.0), (0.0, 0.0), (0.0, 0.0))
+SPIN_SIGN_PHYSICAL = tuple(-s for s in YAW_SIGN)
+# Eq. (2) as written: Wbar = W1 - W2 + W3 - W4 + W5 - W6.
+SPIN_SIGN_EQ2 = (1.0, -1.0, 1.0, -1.0, 1.0, -1.0)
 
 
 def _pos(**kw):
@@ -42,6 +49,9 @@ class Rotors:
     drag_torque_coeff_n_m_s2: tuple[float, float, float, float, float, float] = _pos()
     speed_max_rad_s: tuple[float, float, float, float, float, float] = _pos()
     time_constant_s: float = _pos()
+    # Spin sign per rotor, +1 or -1 (see the module docstring; each model checks the pattern).
+    spin_sign: tuple[float, float, float, float, float, float] = field(
+        default=SPIN_SIGN_PHYSICAL, metadata={"min": -1.0, "max": 1.0})
 
 
 @dataclass(frozen=True)

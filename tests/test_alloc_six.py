@@ -1,4 +1,5 @@
 """Six-rotor allocation (autopilot/allocation): Eq. (3), the pair at nominal speed, priorities, momentum."""
+import dataclasses
 import math
 
 import numpy as np
@@ -108,3 +109,23 @@ def test_zero_and_garbage_free():
         Allocator(NOMINAL, AllocatorConfig(null_momentum="sometimes"))
     with pytest.raises(ValueError):
         Allocator(NOMINAL, AllocatorConfig(p_min=0.5, p_max=0.2))
+
+
+def test_the_momentum_nulled_follows_the_nominal_spin_signs():
+    """Physical signs null W1 - W2 + W3 - W4 - W5 + W6; Eq. (2)'s null W1 - W2 + W3 - W4 + W5 - W6."""
+    from mqshared.airframe import SPIN_SIGN_EQ2, SPIN_SIGN_PHYSICAL
+    eq2 = load_airframe(REPO_ROOT / "configs" / "autopilot" / "nominal_airframe_eq2.yaml")
+    assert NOMINAL.rotors.spin_sign == SPIN_SIGN_PHYSICAL and eq2.rotors.spin_sign == SPIN_SIGN_EQ2
+    assert dataclasses.replace(eq2, rotors=NOMINAL.rotors) == NOMINAL      # nothing else differs
+    wrench = Wrench(NOMINAL.mass_kg * 9.81, 0.002, -0.003, 0.05)          # yaw: W5 != W6
+    for af, signs in ((NOMINAL, SPIN_SIGN_PHYSICAL), (eq2, SPIN_SIGN_EQ2)):
+        w = Allocator(af).allocate(wrench).w_cmd_rad_s
+        # To within the pair's yaw correction made after the split (1 % of W5 - W6).
+        assert abs(w[4] - w[5]) > 10.0
+        assert abs(sum(s * wi for s, wi in zip(signs, w))) < 0.01 * abs(w[4] - w[5])
+
+
+def test_a_spin_pattern_the_allocator_cannot_null_is_refused():
+    bad = dataclasses.replace(NOMINAL, rotors=dataclasses.replace(NOMINAL.rotors, spin_sign=(1, 1, 1, -1, -1, 1)))
+    with pytest.raises(ValueError, match="spin_sign"):
+        Allocator(bad)

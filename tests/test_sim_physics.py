@@ -305,3 +305,11 @@ def test_mass_and_inertia_scale_and_losses_validation():
         plant.set_mass_inertia_scale(0.0, 1.0)
     with pytest.raises(ValueError):
         make_plant("bogus", AF)
+
+
+@pytest.mark.parametrize("model", ["rigid", "paper"])
+def test_the_plants_airframe_must_state_the_physical_spin(model):
+    from mqshared.airframe import SPIN_SIGN_EQ2
+    eq2 = dataclasses.replace(AF, rotors=dataclasses.replace(AF.rotors, spin_sign=SPIN_SIGN_EQ2))
+    with pytest.raises(ValueError, match="physical"):
+        make_plant(model, eq2)

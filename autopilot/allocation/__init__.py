@@ -19,8 +19,10 @@ balancing yaw.
 
 The peripherals' fourth degree of freedom, the split p13 - p24 between the
 pairs (1, 3) and (2, 4), could give at most ~0.02 N m of yaw. It is used instead
-to NULL THE ROTORS' NET ANGULAR MOMENTUM JH sum s_i W_i (spin s_i = -YAW_SIGN_i),
-the paper's stated purpose of the counter-rotating pair (no gyroscopic torque).
+to NULL THE ROTORS' NET ANGULAR MOMENTUM JH sum s_i W_i, with the spin signs s_i
+of the nominal airframe (physically -YAW_SIGN_i; a nominal file may state Eq. (2)'s
+signs to match the paper plant), the paper's stated purpose of the
+counter-rotating pair (no gyroscopic torque).
 Why (measured, tests/test_alloc_*.py and bench/task1_inprocess.py): after Task
 1's faults the vehicle keeps only ~0.02 N m of right-roll and nose-down torque,
 while the pair's speed difference for yaw balance (W5 ~ 1.4 W6) alone couples
@@ -47,7 +49,7 @@ import math
 from dataclasses import dataclass
 from typing import NamedTuple
 
-from mqshared.airframe import YAW_SIGN, Airframe
+from mqshared.airframe import Airframe
 from autopilot.topics import Wrench
 
 
@@ -104,6 +106,14 @@ class Allocation(NamedTuple):
                 f"saturated={self.saturated!r})")
 
 
+def _pair_sign(spin) -> float:
+    """-b/a for spin signs (a, -a, a, -a, b, -b); ValueError for any other pattern."""
+    a, b = spin[0], spin[4]
+    if tuple(spin) != (a, -a, a, -a, b, -b) or {a, b} - {1.0, -1.0}:
+        raise ValueError(f"allocator: spin_sign {list(spin)} is not (a, -a, a, -a, b, -b) with a, b = +-1")
+    return -b / a
+
+
 class Allocator:
     """Six-rotor allocation for the nominal airframe (see the module docstring)."""
 
@@ -131,7 +141,7 @@ class Allocator:
         self._c_nom = min(cfg.coax_share * weight / (2.0 * self._ktc), 0.5 * self._xc)
         self._p_lo = cfg.p_min * self._xp
         self._p_hi = cfg.p_max * self._xp
-        self._pair_sign = YAW_SIGN[4]
+        self._pair_sign = _pair_sign(r.spin_sign)
         # Per-step constants, each computed exactly as allocate() used to inline it.
         ktc, kdc = self._ktc, self._kdc
         self._consts = (self._xp, self._xc, 0.5 * self._xp, 0.5 * self._xc, 2.0 * ktc * self._c_nom,
@@ -175,9 +185,8 @@ class Allocator:
         c = top if top < c else c
         # Null the rotors' net angular momentum with the split between the pairs;
         # the peripherals' collective rises if that needs it (the pair gives back).
-        # The pair's part (W1 + W3) - (W2 + W4) = YAW_SIGN_5 (W5 - W6): spin signs are
-        # s_i = -YAW_SIGN_i (a reaction torque opposes the spin), and
-        # sum s_i W_i = W1 - W2 + W3 - W4 - W5 + W6 = 0 for the airframe's layout.
+        # With spin signs (a, -a, a, -a, b, -b), sum s_i W_i = 0 asks the peripherals for
+        # (W1 + W3) - (W2 + W4) = -(b / a) (W5 - W6) = pair_sign (W5 - W6).
         if self._null_all:
             c5, c6 = c + q, c - q
             m = self._pair_sign * (math.sqrt(0.0 if 0.0 > c5 else c5) - math.sqrt(0.0 if 0.0 > c6 else c6))

@@ -26,3 +26,6 @@ rotors:
   # Bebop); it is well inside the 250 Hz control period times the attitude
   # bandwidth the gains of Table 1 ask for (about 2-5 rad/s).
   time_constant_s: 0.02
+  # Spin sign per rotor (+1: angular momentum along +z_B): the physical one, opposite to each
+  # reaction torque. nominal_airframe_eq2.yaml states Eq. (2)'s signs, for the paper plant.
+  spin_sign: [1, -1, 1, -1, -1, 1]

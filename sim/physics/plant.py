@@ -30,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from mqshared.airframe import N_ROTORS, Airframe
+from mqshared.airframe import N_ROTORS, SPIN_SIGN_PHYSICAL, Airframe
 from sim.physics.rotors import RotorModel
 
 MODELS = ("rigid", "paper")
@@ -85,6 +85,9 @@ class Plant:
         self.airframe = airframe
         self.dt_s = float(dt_s)
         self.crash_speed_m_s = float(crash_speed_m_s)
+        if airframe.rotors.spin_sign != SPIN_SIGN_PHYSICAL:
+            raise ValueError(f"airframe: spin_sign {list(airframe.rotors.spin_sign)} is not the physical "
+                             f"{list(SPIN_SIGN_PHYSICAL)} (a rotor's reaction torque opposes its spin)")
         self._rotors = RotorModel(airframe, self.spin_signs)
         tau = airframe.rotors.time_constant_s
         self._a_full = math.exp(-dt_s / tau) if tau > 0.0 else 0.0

@@ -25,10 +25,9 @@ from __future__ import annotations
 
 import math
 
-from mqshared.airframe import N_ROTORS, ROTOR_XY_UNIT, YAW_SIGN, Airframe
+from mqshared.airframe import N_ROTORS, ROTOR_XY_UNIT, SPIN_SIGN_EQ2, SPIN_SIGN_PHYSICAL, YAW_SIGN, Airframe
 
-SPIN_SIGN_PHYSICAL = tuple(-s for s in YAW_SIGN)
-SPIN_SIGN_PAPER = (1.0, -1.0, 1.0, -1.0, 1.0, -1.0)
+SPIN_SIGN_PAPER = SPIN_SIGN_EQ2
 HEALTHY = (0.0,) * N_ROTORS
 
 
