@@ -22,9 +22,10 @@ DEFAULT_CONFIG = config_path("sim", "default.yaml")
 
 def build_simulation(config: SimConfig, airframe: Airframe, model: str = "rigid",
                      schedule: FaultSchedule | None = None, seed: int | None = None, noise: bool = True,
-                     init_pos_ned_m=None, init_yaw_rad: float | None = None) -> Simulation:
+                     init_pos_ned_m=None, init_yaw_rad: float | None = None,
+                     fault_model: str = "rotor") -> Simulation:
     """A ready Simulation at t = 0; None overrides fall back to ``config``."""
-    plant = make_plant(model, airframe, config.physics_dt_usec * 1e-6, config.crash_speed_m_s)
+    plant = make_plant(model, airframe, config.physics_dt_usec * 1e-6, config.crash_speed_m_s, fault_model)
     pos = tuple(config.initial.position_ned_m if init_pos_ned_m is None else init_pos_ned_m)
     yaw = config.initial.yaw_rad if init_yaw_rad is None else init_yaw_rad
     plant.reset(p_W_m=pos, yaw_rad=yaw)

@@ -29,6 +29,7 @@ from sim.config import load_sim_config
 from sim.faults import FaultSchedule, load_fault_schedule, parse_losses, schedule_states
 from sim.link.hil import HilServer
 from sim.physics import MODELS
+from sim.physics.rotors import FAULT_MODELS
 
 
 class _Parser(argparse.ArgumentParser):
@@ -87,6 +88,9 @@ def _run_parser() -> _Parser:
     p.add_argument("--noise", choices=("on", "off"), default="on", help="off: ideal sensors")
     p.add_argument("--faults", default=None, help="fault schedule YAML (configs/faults/)")
     p.add_argument("--model", choices=MODELS, default="rigid", help="plant model")
+    p.add_argument("--fault-model", choices=FAULT_MODELS, default="rotor",
+                   help="how a loss acts: rotor (physical, default), box1_literal or hover_bias (the paper's "
+                        "Box 1 as written / with W^2 frozen when the loss is set)")
     p.add_argument("--duration", type=_positive_float, default=None, help="stop after S s of sim time")
     p.add_argument("--init-pos", type=_ned, default=None, help="initial position N,E,D (m)")
     p.add_argument("--init-yaw", type=_finite, default=None, help="initial yaw (rad)")
@@ -104,7 +108,7 @@ def _run(argv: list[str]) -> int:
     airframe = load_airframe(args.airframe)
     schedule = load_fault_schedule(args.faults) if args.faults else FaultSchedule()
     sim = build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
-                           args.init_pos, args.init_yaw)
+                           args.init_pos, args.init_yaw, args.fault_model)
     host, port = parse_endpoint(args.hil)
     try:
         link = UdpLink(bind=(host, port), system_id=SYSTEM_ID, component_id=SIM_COMPONENT)

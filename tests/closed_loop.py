@@ -110,13 +110,14 @@ def estimate_from_truth(tr) -> StateEstimate:
 def fly(controller: str = "at2fbc", reference=task1_reference, t_end_s: float = 30.0,
         model: str = "rigid", faults=(), start_p_W_m=(0.0, 0.0, 0.0), start_yaw_rad: float = 0.0,
         gains=None, ctrl_hz: float = 250.0, physics_dt_s: float = 0.001,
-        allocator_config: AllocatorConfig | None = None, estimate=estimate_from_truth) -> Flight:
+        allocator_config: AllocatorConfig | None = None, estimate=estimate_from_truth,
+        fault_model: str = "rotor") -> Flight:
     """Fly ``controller`` (a name) from rest at ``start_p_W_m`` (airborne, trimmed, iff z < 0);
     ``estimate(truth) -> StateEstimate`` is what the controller sees (default: exact truth)."""
     nominal = load_airframe(NOMINAL_AIRFRAME)
     ctl = make_controller(controller, nominal, gains if gains is not None else load_gains(controller))
     alloc = Allocator(nominal, allocator_config)
-    plant = make_plant(model, load_airframe(PLANT_AIRFRAME), dt_s=physics_dt_s)
+    plant = make_plant(model, load_airframe(PLANT_AIRFRAME), dt_s=physics_dt_s, fault_model=fault_model)
     airborne = start_p_W_m[2] < 0.0
     weight = nominal.mass_kg * nominal.gravity_m_s2
     trim = alloc.allocate(Wrench(weight, 0.0, 0.0, 0.0)).w_cmd_rad_s if airborne else (0.0,) * 6

@@ -99,7 +99,7 @@ def test_rotor_wrench_is_the_effectiveness_matrix_and_its_expansion_is_exact():
     from sim.physics.rotors import RotorModel
     beta = (0.95, 0.95, 0.0, 0.2, 0.5, 0.0)
     rotors = RotorModel(AF, SPIN_SIGN_PHYSICAL)
-    rotors.set_losses(beta)
+    rotors.set_losses(beta, (0.0,) * 6)
     B = np.array(effectiveness_matrix(AF, beta))
     rng = np.random.default_rng(7)
     for _ in range(20):
@@ -313,3 +313,46 @@ def test_the_plants_airframe_must_state_the_physical_spin(model):
     eq2 = dataclasses.replace(AF, rotors=dataclasses.replace(AF.rotors, spin_sign=SPIN_SIGN_EQ2))
     with pytest.raises(ValueError, match="physical"):
         make_plant(model, eq2)
+
+
+TASK1_BETA = (0.95, 0.95, 0.0, 0.0, 0.5, 0.0)
+
+
+def test_box1_literal_is_the_lost_column_without_w_squared():
+    """The paper's Box 1 as written: beta_i x rotor i's coefficients, no W^2 (1e-6 N): invisible."""
+    from sim.physics.rotors import RotorModel
+    rotors = RotorModel(AF, SPIN_SIGN_PHYSICAL, "box1_literal")
+    rotors.set_losses(TASK1_BETA, (1e6,) * 6)            # frozen speeds play no part here
+    kt, kd = AF.rotors.thrust_coeff_n_s2, AF.rotors.drag_torque_coeff_n_m_s2
+    l_kt = AF.arm_length_m * kt[0]
+    assert rotors.bias == pytest.approx((0.95 * kt[0] * 2 + 0.5 * kt[4], l_kt * 0.95, -l_kt * 0.95,
+                                         -0.95 * kd[0] + 0.95 * kd[1] + 0.5 * kd[4]), rel=1e-12)
+    assert rotors.rows == effectiveness_matrix(AF)          # the rotors themselves stay healthy
+    assert abs(rotors.bias[0]) < 1e-5 and max(abs(b) for b in rotors.bias[1:]) < 1e-6
+
+
+def test_hover_bias_freezes_each_rotors_w_squared_when_its_loss_is_set():
+    plant = make_plant("rigid", AF, fault_model="hover_bias")
+    w = (400.0, 410.0, 420.0, 430.0, 1200.0, 1210.0)
+    plant.reset(p_W_m=(0.0, 0.0, -3.0), rotor_speed_rad_s=w)
+    for motor, beta in ((1, 0.95), (2, 0.95), (5, 0.5)):
+        plant.set_loss(motor, beta)
+    lost = np.array(effectiveness_matrix(AF, tuple(1.0 - b for b in TASK1_BETA)))
+    assert np.allclose(plant._rotors.bias, lost @ (np.array(w) ** 2), rtol=1e-12)
+    assert plant._rotors.bias[0] > 5.0                      # the lost share of the thrust, in N
+
+
+@pytest.mark.parametrize("fault_model", ["rotor", "box1_literal", "hover_bias"])
+def test_fault_models_agree_when_healthy(fault_model):
+    plant = make_plant("rigid", AF, fault_model=fault_model)
+    ref = make_plant("rigid", AF)
+    for p in (plant, ref):
+        p.reset(p_W_m=(0.0, 0.0, -3.0), rotor_speed_rad_s=(400.0,) * 4 + (1200.0,) * 2)
+        for _ in range(50):
+            p.step((420.0,) * 4 + (1210.0,) * 2)
+    assert plant.truth() == ref.truth()
+
+
+def test_an_unknown_fault_model_is_refused():
+    with pytest.raises(ValueError, match="fault model"):
+        make_plant("rigid", AF, fault_model="box2")

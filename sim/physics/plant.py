@@ -56,8 +56,9 @@ class PlantTruth:
 
 
 def make_plant(model: str, airframe: Airframe, dt_s: float = 0.001,
-               crash_speed_m_s: float = 3.0) -> "Plant":
-    """A plant of kind ``model`` ("rigid" or "paper"); ValueError otherwise."""
+               crash_speed_m_s: float = 3.0, fault_model: str = "rotor") -> "Plant":
+    """A plant of kind ``model`` ("rigid" or "paper") whose losses act as ``fault_model``
+    (sim/physics/rotors.py FAULT_MODELS); ValueError otherwise."""
     # The models subclass Plant, so they are imported here rather than at the top.
     from sim.physics.paper import PaperPlant
     from sim.physics.rigid import RigidPlant
@@ -65,7 +66,7 @@ def make_plant(model: str, airframe: Airframe, dt_s: float = 0.001,
     kinds = {"rigid": RigidPlant, "paper": PaperPlant}
     if model not in kinds:
         raise ValueError(f"unknown plant model {model!r} (expected rigid or paper)")
-    return kinds[model](airframe, dt_s, crash_speed_m_s)
+    return kinds[model](airframe, dt_s, crash_speed_m_s, fault_model)
 
 
 def _finite(x) -> bool:
@@ -77,7 +78,7 @@ class Plant:
 
     spin_signs: tuple[float, ...]        # set by each model (see sim/physics/rotors.py)
 
-    def __init__(self, airframe: Airframe, dt_s: float, crash_speed_m_s: float):
+    def __init__(self, airframe: Airframe, dt_s: float, crash_speed_m_s: float, fault_model: str = "rotor"):
         if not _finite(dt_s) or dt_s <= 0.0:
             raise ValueError(f"dt_s must be a positive number, got {dt_s!r}")
         if not _finite(crash_speed_m_s) or crash_speed_m_s <= 0.0:
@@ -88,7 +89,8 @@ class Plant:
         if airframe.rotors.spin_sign != SPIN_SIGN_PHYSICAL:
             raise ValueError(f"airframe: spin_sign {list(airframe.rotors.spin_sign)} is not the physical "
                              f"{list(SPIN_SIGN_PHYSICAL)} (a rotor's reaction torque opposes its spin)")
-        self._rotors = RotorModel(airframe, self.spin_signs)
+        self._rotors = RotorModel(airframe, self.spin_signs, fault_model)
+        self._frozen_w_sq = [0.0] * N_ROTORS
         tau = airframe.rotors.time_constant_s
         self._a_full = math.exp(-dt_s / tau) if tau > 0.0 else 0.0
         self._a_half = math.exp(-0.5 * dt_s / tau) if tau > 0.0 else 0.0
@@ -137,7 +139,8 @@ class Plant:
             raise ValueError(f"loss of motor {motor} must be in [0, 1], got {beta!r}")
         losses = list(self._rotors.losses)
         losses[motor - 1] = float(beta)
-        self._rebase_with(lambda: self._rotors.set_losses(losses))
+        self._frozen_w_sq[motor - 1] = self.rotor_speeds()[motor - 1] ** 2
+        self._rebase_with(lambda: self._rotors.set_losses(losses, self._frozen_w_sq))
 
     def losses(self) -> tuple[float, ...]:
         return self._rotors.losses
@@ -216,7 +219,7 @@ class Plant:
     def _current_stage(self) -> tuple[float, ...]:
         if self._basis is None:
             w = self._w_now
-            return self._normalize(self._rotors.wrench([x * x for x in w], w))
+            return self._normalize(self._rotors.wrench_with_bias([x * x for x in w], w))
         return self._s0
 
     # ---- ground -----------------------------------------------------------

@@ -29,6 +29,13 @@ from mqshared.airframe import N_ROTORS, ROTOR_XY_UNIT, SPIN_SIGN_EQ2, SPIN_SIGN_
 
 SPIN_SIGN_PAPER = SPIN_SIGN_EQ2
 HEALTHY = (0.0,) * N_ROTORS
+# How a loss beta_i acts (scenario key fault_model; sim --fault-model):
+# "rotor" scales rotor i's thrust and reaction torque by (1 - beta_i) (Eq. 4-5, physical);
+# "box1_literal" leaves the rotors healthy and subtracts the paper's Box 1 terms as written,
+#   beta_i times rotor i's column of Eq. (5) WITHOUT W_i^2 (dimensionally wrong, ~1e-6 N);
+# "hover_bias" subtracts the same column times W_i^2 frozen at rotor i's speed when its loss
+#   was set (a constant wrench, the lost share of the thrust and torque of that moment).
+FAULT_MODELS = ("rotor", "box1_literal", "hover_bias")
 
 
 def effectiveness_matrix(airframe: Airframe, losses=HEALTHY) -> tuple[tuple[float, ...], ...]:
@@ -80,26 +87,41 @@ def hover_speeds(airframe: Airframe) -> tuple[float, ...]:
 class RotorModel:
     """Wrench (U1..U4) and gyroscopic momentum from six rotor speeds, for one set of losses."""
 
-    def __init__(self, airframe: Airframe, spin_signs: tuple[float, ...]):
+    def __init__(self, airframe: Airframe, spin_signs: tuple[float, ...], fault_model: str = "rotor"):
+        if fault_model not in FAULT_MODELS:
+            raise ValueError(f"unknown fault model {fault_model!r} (expected {', '.join(FAULT_MODELS)})")
         self.airframe = airframe
+        self.fault_model = fault_model
         self.spin_signs = tuple(float(s) for s in spin_signs)
         self._gyro = tuple(airframe.rotor_inertia_kg_m2 * s for s in self.spin_signs)
-        self.set_losses(HEALTHY)
+        self.set_losses(HEALTHY, (0.0,) * N_ROTORS)
 
-    def set_losses(self, losses) -> None:
+    def set_losses(self, losses, frozen_w_sq) -> None:
+        """New losses; ``frozen_w_sq`` (W_i^2 when rotor i's loss was set) serves hover_bias."""
         self.losses = tuple(float(b) for b in losses)
-        self.rows = effectiveness_matrix(self.airframe, self.losses)
+        physical = self.fault_model == "rotor"
+        self.rows = effectiveness_matrix(self.airframe, self.losses if physical else HEALTHY)
         self._coeffs = sum(self.rows, ()) + self._gyro
+        lost = effectiveness_matrix(self.airframe, tuple(1.0 - b for b in self.losses))
+        x = (1.0,) * N_ROTORS if self.fault_model == "box1_literal" else tuple(frozen_w_sq)
+        self.bias = (0.0,) * 4 if physical else tuple(
+            math.fsum(c * xi for c, xi in zip(row, x)) for row in lost)
+
+    def wrench_with_bias(self, w_sq, w) -> tuple[float, float, float, float, float]:
+        """wrench() minus the fault model's constant wrench (zero for "rotor")."""
+        u1, u2, u3, u4, hz = self.wrench(w_sq, w)
+        b1, b2, b3, b4 = self.bias
+        return (u1 - b1, u2 - b2, u3 - b3, u4 - b4, hz)
 
     def wrench_expansion(self, c, d) -> tuple[tuple[float, ...], tuple[float, ...], tuple[float, ...]]:
         """The wrenches A, B, C with wrench(W^2, W) = A + B E + C E^2 for W = c + d E.
 
-        W^2 = c^2 + 2 c d E + d^2 E^2 and W = c + d E, per rotor: A = wrench(c^2, c),
-        B = wrench(2 c d, d), C = wrench(d^2, 0), the same sums as those three calls.
+        W^2 = c^2 + 2 c d E + d^2 E^2 and W = c + d E, per rotor: A = wrench(c^2, c)
+        (less the fault model's constant wrench), B = wrench(2 c d, d), C = wrench(d^2, 0).
         """
         c0, c1, c2, c3, c4, c5 = c
         d0, d1, d2, d3, d4, d5 = d
-        return (self.wrench((c0 * c0, c1 * c1, c2 * c2, c3 * c3, c4 * c4, c5 * c5), c),
+        return (self.wrench_with_bias((c0 * c0, c1 * c1, c2 * c2, c3 * c3, c4 * c4, c5 * c5), c),
                 self.wrench((2.0 * c0 * d0, 2.0 * c1 * d1, 2.0 * c2 * d2, 2.0 * c3 * d3, 2.0 * c4 * d4,
                              2.0 * c5 * d5), d),
                 self.wrench((d0 * d0, d1 * d1, d2 * d2, d3 * d3, d4 * d4, d5 * d5), HEALTHY))
