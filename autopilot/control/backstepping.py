@@ -22,8 +22,13 @@ loops at -16 and -52 rad/s: the time-scale separation a cascade needs.
 Assumed: the attitude setpoints' derivatives are taken as zero (the attitude
 loop is ~5x faster than the position loop); f is the nominal drag and Euler-rate
 coupling of Eq. (1) (the gyroscopic rotor term needs rotor speeds: left out).
-Position errors are in the heading frame (DESIGN 4). No integral action: a
-constant disturbance (a fault's torque bias) leaves a steady error.
+Position errors are in the heading frame (DESIGN 4). No integral action in
+Table 2's form: a constant disturbance (a fault's torque bias) leaves a steady error.
+
+Bounded variant (configs/controllers/bc_bounded.yaml; rate_max > 0): AT2FBC's envelope -
+roll/pitch rate setpoints -lambda_step1 e within +-rate_max, tracked by a stiff rate loop
+(rate_gain), and integrators on z and psi (ki_z, ki_psi), so that the comparison with
+AT2FBC is between control laws, not between envelopes.
 
 Frames NED/FRD. Units SI. Must not: import pymavlink, sockets or clocks, or print.
 """
@@ -31,7 +36,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from autopilot.control.common import Nominal, gain, thrust_and_tilt, tracking_errors, velocity_heading, wrap_pi
+from autopilot.control.common import (Integrator, Nominal, bounded_rate_accel, gain, thrust_and_tilt,
+                                      tracking_errors, velocity_heading, wrap_pi)
 from autopilot.topics import Wrench
 
 
@@ -55,6 +61,11 @@ class BCGains:
     lambda6: float = _g("BC_LAMBDA6", "psi step-2 gain (Table 2: 52.42)")
     tilt_max: float = gain("BC_TILT_MAX", 0.05, 1.2, "rad", "roll/pitch setpoint limit (ours)")
     u1_min_g: float = gain("BC_U1_MIN_G", 0.0, 1.0, "", "U1 floor, fraction of nominal m g (ours)")
+    rate_max: float = gain("BC_RATE_MAX", 0.0, 10.0, "rad/s",
+                           "bounded variant: roll/pitch rate setpoint limit; 0 = Table 2's form", 0.0)
+    rate_gain: float = gain("BC_RATE_GAIN", 0.0, 500.0, "1/s", "bounded variant: roll/pitch rate loop", 0.0)
+    ki_z: float = gain("BC_KI_Z", 0.0, 5.0, "1/s", "integrator rate on the z error (0 = none)", 0.0)
+    ki_psi: float = gain("BC_KI_PSI", 0.0, 5.0, "1/s", "integrator rate on the yaw error (0 = none)", 0.0)
 
 
 def backstep(a1: float, a2: float, e: float, de: float) -> float:
@@ -87,6 +98,7 @@ class Backstepping:
 
     def __init__(self, nominal: Nominal, gains: BCGains):
         self.nominal = nominal
+        self._int_z, self._int_psi = Integrator(2.0), Integrator(1.0)     # m s, rad s
         self.set_gains(gains)
         self._last = {}
 
@@ -95,6 +107,8 @@ class Backstepping:
 
     def reset(self) -> None:
         self._last = {}
+        self._int_z.reset()
+        self._int_psi.reset()
 
     def update(self, t_s, dt_s, est, ref) -> Wrench:
         g, n = self.gains, self.nominal
@@ -106,10 +120,19 @@ class Backstepping:
         acc_f = af + k1 * wf + backstep(g.alpha1, g.alpha2, ef, df)
         acc_r = ar + k2 * wr + backstep(g.alpha3, g.alpha4, er, dr)
         acc_d = az + k3 * wz + backstep(g.alpha5, g.alpha6, ez, dz)
+        if g.ki_z > 0.0:
+            acc_d -= (1.0 + g.alpha5 * g.alpha6) * g.ki_z * self._int_z.step(ez, dt_s)
         u1, phi_d, theta_d = thrust_and_tilt(acc_f, acc_r, acc_d, m, grav, g.tilt_max, g.u1_min_g * m * grav)
         lam = ((g.lambda1, g.lambda2), (g.lambda3, g.lambda4), (g.lambda5, g.lambda6))
-        u2, u3, u4 = attitude_torques(n, (phi_d, theta_d), est, ref,
-                                      lambda i, e, de: backstep(lam[i][0], lam[i][1], e, de))
+        yaw_int = self._int_psi.step(wrap_pi(est.euler_rad[2] - ref.yaw_rad), dt_s) if g.ki_psi > 0.0 else 0.0
+
+        def accel(i, e, de):
+            if i < 2 and g.rate_max > 0.0:
+                return bounded_rate_accel(e, de, lam[i][0], g.rate_max, g.rate_gain)
+            a = backstep(lam[i][0], lam[i][1], e, de)
+            return a - (1.0 + lam[2][0] * lam[2][1]) * g.ki_psi * yaw_int if i == 2 else a
+
+        u2, u3, u4 = attitude_torques(n, (phi_d, theta_d), est, ref, accel)
         self._last = {"phi_d": phi_d, "theta_d": theta_d, "acc_f": acc_f, "acc_r": acc_r}
         return Wrench(u1, u2, u3, u4)
 

@@ -11,6 +11,10 @@ Owns:
   where near hover x_h'' ~ -g theta and y_h'' ~ +g phi (DESIGN 4, errata 1, 3);
 - ``thrust_and_tilt``: the underactuated cascade's map from a desired
   acceleration (heading frame) to U1 and roll/pitch setpoints, tilt-limited;
+- ``bounded_rate_accel``: the envelope AT2FBC flies with, for any controller's tilt
+  channels: a rate setpoint from the angle error clipped to +-rate_max, then a stiff
+  rate loop (what the 0.02 N m left after Task 1's faults can stop);
+- ``Integrator``: a clamped integral of an error (z, psi), for the bounded baselines;
 - ``wrap_pi`` (re-exported from mqshared.rotations) for yaw errors.
 
 Frames: NED world, heading frame = NED rotated about z by psi, FRD body.
@@ -25,11 +29,35 @@ from mqshared.airframe import Airframe
 from mqshared.rotations import wrap_pi
 
 
-def gain(param: str, lo: float, hi: float, unit: str, doc: str):
-    """A required gain field that is also a MAVLink parameter ``param``."""
+def gain(param: str, lo: float, hi: float, unit: str, doc: str, default: float | None = None):
+    """A gain field that is also a MAVLink parameter ``param`` (required unless ``default``)."""
     if len(param) > 16:
         raise ValueError(f"parameter id {param!r} is longer than 16 characters")
-    return field(metadata={"param": param, "min": lo, "max": hi, "unit": unit, "doc": doc})
+    meta = {"param": param, "min": lo, "max": hi, "unit": unit, "doc": doc}
+    return field(metadata=meta) if default is None else field(default=default, metadata=meta)
+
+
+def bounded_rate_accel(e: float, de: float, angle_gain: float, rate_max: float, rate_gain: float) -> float:
+    """Angular acceleration demand: rate setpoint -angle_gain e within +-rate_max, tracked at rate_gain."""
+    r = -angle_gain * e
+    r = rate_max if r > rate_max else -rate_max if r < -rate_max else r
+    return -rate_gain * (de - r)
+
+
+class Integrator:
+    """The integral of an error, clamped to +-limit (anti-windup); reset() to zero."""
+
+    def __init__(self, limit: float):
+        self.limit = limit
+        self.value = 0.0
+
+    def step(self, error: float, dt_s: float) -> float:
+        v = self.value + error * dt_s
+        self.value = self.limit if v > self.limit else -self.limit if v < -self.limit else v
+        return self.value
+
+    def reset(self) -> None:
+        self.value = 0.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -98,4 +126,5 @@ def thrust_and_tilt(acc_f: float, acc_r: float, acc_d: float, mass_kg: float, g:
     return mass_kg * total, phi, theta
 
 
-__all__ = ["Nominal", "gain", "tracking_errors", "velocity_heading", "thrust_and_tilt", "wrap_pi"]
+__all__ = ["Integrator", "Nominal", "bounded_rate_accel", "gain", "tracking_errors", "velocity_heading",
+           "thrust_and_tilt", "wrap_pi"]

@@ -15,3 +15,7 @@ lambda5: 15.94
 lambda6: 52.42
 tilt_max: 0.15       # ours: with 0.5 rad a 1 m step saturates the 52 rad/s attitude loop and crashes
 u1_min_g: 0.1        # ours
+rate_max: 0.0        # Table 2's form: no rate bound (bc_bounded.yaml has AT2FBC's envelope)
+rate_gain: 0.0
+ki_z: 0.0            # no integral action (Table 2)
+ki_psi: 0.0
