@@ -1,8 +1,11 @@
 """mq-gcs against a scripted fake vehicle on loopback, and its error paths."""
 import math
+import queue
+import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -86,7 +89,8 @@ def test_command_without_ack_times_out_with_a_named_wait(capsys):
         t0 = time.monotonic()
         assert run(fake, "takeoff", "5") == 1
         assert time.monotonic() - t0 < 8
-        sent = fake.got("COMMAND_LONG")
+        sent = fake.wait_got("COMMAND_LONG", 4)
+    assert len(fake.got("COMMAND_LONG")) == 4
     assert [m.confirmation for m in sent] == [0, 1, 2, 3]
     assert sent[0].param7 == 5.0 and math.isnan(sent[0].param4)
     assert "no COMMAND_ACK for MAV_CMD_NAV_TAKEOFF from system 1 component 1" in one_line(capsys.readouterr().err)
@@ -271,8 +275,15 @@ def test_live_status_refreshes_until_ctrl_c():
     with FakeVehicle() as fake:
         proc = subprocess.Popen([sys.executable, "-m", "ground", "--connect", f"udpout:127.0.0.1:{fake.port}",
                                  "status"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
-        time.sleep(4.0)
-        proc.send_signal(__import__("signal").SIGINT)
-        out, err = proc.communicate(timeout=10)
+        # Ctrl-C once two refreshes have been read (not after a guessed delay); each readline
+        # is bounded by a reader thread's queue.
+        lines = queue.Queue()
+        threading.Thread(target=lambda: [lines.put(ln) for ln in proc.stdout], daemon=True).start()
+        seen = []
+        while sum("mode HOLD" in ln for ln in seen) < 2:
+            seen.append(lines.get(timeout=15))
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=10)
+    out = "".join(seen)
     assert proc.returncode == 0 and err == ""
-    assert out.count("mode HOLD") >= 2 and out.count("-" * 40) >= 1
+    assert out.count("mode HOLD") == 2 and out.count("-" * 40) >= 1

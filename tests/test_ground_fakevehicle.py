@@ -66,6 +66,7 @@ class FakeVehicle:
         self.seq, self.state = 0, mavlink.MISSION_STATE_NOT_STARTED
         self.announced = False          # a HEARTBEAT has shown the mission running: walk it
         self.received = []
+        self._received_more = threading.Condition()     # the test waits on it for what has no reply
         self.t0 = time.monotonic()
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
@@ -100,7 +101,9 @@ class FakeVehicle:
                 self.peer = addr
                 for msg in self.parser.parse_buffer(data) or []:
                     if msg.get_type() != "BAD_DATA":
-                        self.received.append(msg)
+                        with self._received_more:
+                            self.received.append(msg)
+                            self._received_more.notify_all()
                         self._handle(msg)
             except socket.timeout:
                 pass
@@ -246,6 +249,13 @@ class FakeVehicle:
 
     def got(self, kind):
         return [m for m in list(self.received) if m.get_type() == kind]
+
+    def wait_got(self, kind, count, timeout_s=5.0):
+        """The first ``count`` messages of ``kind`` once received (for messages the fake never answers)."""
+        with self._received_more:
+            arrived = self._received_more.wait_for(lambda: len(self.got(kind)) >= count, timeout_s)
+        assert arrived, f"the fake vehicle got {len(self.got(kind))} {kind}, not {count}"
+        return self.got(kind)[:count]
 
 
 @pytest.mark.timeout(10)

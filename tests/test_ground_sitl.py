@@ -19,18 +19,26 @@ STUBBORN = [PY, "-c", "import signal, time; signal.signal(signal.SIGINT, signal.
                       "signal.signal(signal.SIGTERM, signal.SIG_IGN); print('ready', flush=True); time.sleep(30)"]
 
 
+READY_SLEEPER = [PY, "-c", "import time; print('ready', flush=True); time.sleep(30)"]
+
+
 class Lines:
+    """The echo callback: the children's reader threads append, the test waits on the condition."""
+
     def __init__(self):
         self.lines = []
+        self._changed = threading.Condition()
 
     def __call__(self, name, stream, line):
-        self.lines.append((name, stream, line))
+        with self._changed:
+            self.lines.append((name, stream, line))
+            self._changed.notify_all()
 
-    def wait_for(self, text, timeout_s=10):
-        deadline = time.monotonic() + timeout_s
-        while not any(text == line for _, _, line in self.lines):
-            assert time.monotonic() < deadline, f"no {text!r} from the child"
-            time.sleep(0.02)
+    def wait_for(self, text, timeout_s=10, count=1):
+        with self._changed:
+            seen = self._changed.wait_for(lambda: sum(text == line for _, _, line in self.lines) >= count,
+                                          timeout_s)
+        assert seen, f"no {text!r} from the child"
 
 
 def test_child_command_lines_follow_the_contract():
@@ -100,12 +108,18 @@ def test_run_reports_why_it_stopped(capsys):
 
 @pytest.mark.timeout(30)
 def test_run_on_ctrl_c_stops_both_and_exits_0(capsys):
-    timer = threading.Timer(0.5, os.kill, (os.getpid(), signal.SIGINT))
-    timer.start()
-    try:
-        rc = sitl.run(SitlOptions(), commands=[("sim", SLEEPER), ("autopilot", SLEEPER)], echo=None)
-    finally:
-        timer.cancel()
+    # Ctrl-C once both children said they run (not after a guessed delay): the echo
+    # callback runs on the reader threads; the signal is handled on the main thread.
+    lines = Lines()
+
+    def interrupt_when_both_ready():
+        lines.wait_for("ready", timeout_s=20, count=2)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    trigger = threading.Thread(target=interrupt_when_both_ready, daemon=True)
+    trigger.start()
+    rc = sitl.run(SitlOptions(), commands=[("sim", READY_SLEEPER), ("autopilot", READY_SLEEPER)], echo=lines)
+    trigger.join(5.0)
     assert rc == 0
     assert capsys.readouterr().err.strip().splitlines()[-1] == \
         "mq-sitl: interrupted; stopping: sim (stopped), autopilot (stopped)"

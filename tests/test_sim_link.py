@@ -64,6 +64,7 @@ class FakeAutopilot:
         self.altitudes = []
         self.sim_heartbeats = []
         self.done = threading.Event()
+        self.streaming = threading.Event()      # set with the first HIL_SENSOR
         self.thread = threading.Thread(target=self._run, daemon=True)
         self.thread.start()
 
@@ -88,6 +89,7 @@ class FakeAutopilot:
                     if kind == "HIL_SENSOR":
                         t_sensor = msg.time_usec
                         self.sensor_times.append(t_sensor)
+                        self.streaming.set()
                     elif kind == "HIL_STATE_QUATERNION":
                         self.state = msg
                         self.altitudes.append((msg.time_usec, msg.alt * 1e-3 - CONFIG.home.alt_m))
@@ -119,14 +121,13 @@ class FakeAutopilot:
         raise AssertionError(f"no {kind} within {timeout_s} s")
 
     def wait_streaming(self, timeout_s=5.0):
-        deadline = time.monotonic() + timeout_s
-        while not self.sensor_times:
-            assert time.monotonic() < deadline, "the sim never started streaming"
-            time.sleep(0.01)
+        assert self.streaming.wait(timeout_s), "the sim never started streaming"
 
     def stop(self):
+        """Stop and join the thread: what it recorded may be read only after this."""
         self.done.set()
         self.thread.join(5.0)
+        assert not self.thread.is_alive(), "fake autopilot thread did not stop"
         self.link.close()
 
 
@@ -289,9 +290,11 @@ def test_garbage_and_stale_answers_are_counted_and_ignored():
     sim = SimThread(duration_s=0.2)
     junk = [b"\x00\x01garbage", b"\xfd\x05\x00\x00\x00\x01\x01", bytes(300)]
     ap_holder = {}
+    ap_stored = threading.Event()     # the law runs on the fake's thread, which starts in __init__
 
     def law(state):
         # before the real answer: a stale one (wrong time) and three garbled datagrams
+        assert ap_stored.wait(5.0), "the test never stored the fake autopilot"
         ap = ap_holder["ap"]
         if ap.answers == 10:
             stale = mavlink.MAVLink_hil_actuator_controls_message(123, [0.5] * 16, ARMED, LOCKSTEP)
@@ -302,6 +305,7 @@ def test_garbage_and_stale_answers_are_counted_and_ignored():
 
     ap = FakeAutopilot(sim.link.local_address, law=law)
     ap_holder["ap"] = ap
+    ap_stored.set()
     try:
         sim.thread.join(30.0)
     finally:
