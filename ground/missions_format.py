@@ -12,6 +12,11 @@ Encodings (mavlink-devguide services/mission.md, MISSION_ITEM_INT):
   ones, and the non-INT frame numbers (MAV_FRAME_GLOBAL_RELATIVE_ALT = 3), as
   QGroundControl and MAVProxy write them.
 
+Every number is checked at load (ConfigError naming file and line): x, y, z
+finite and inside what MISSION_ITEM_INT carries (int32 x/y, float32 z; latitude
+and longitude in range); params finite or NaN (MAVLink's "unset", e.g. yaw);
+seq, current, frame, command and autocontinue whole numbers in their field's range.
+
 The home marker rule: a WPL file's line 0 is the home position in the ArduPilot
 convention. When reading, line 0 is taken as the home marker, and dropped from
 the items, iff it is seq 0, NAV_WAYPOINT, in MAV_FRAME_GLOBAL (absolute
@@ -28,7 +33,7 @@ from pathlib import Path
 from mqshared.geo import GeoOrigin
 from mqshared.mission_item import MissionItem
 from mqshared.mavlink_ids import mavlink
-from mqshared.strict_yaml import ConfigError, build, parse_text
+from mqshared.strict_yaml import ConfigError, build, parse_text, quote, read_text
 
 WPL_HEADER = "QGC WPL 110"
 
@@ -50,23 +55,31 @@ _DEG_SCALE = 1e7     # MISSION_ITEM_INT global x/y: degE7
 
 # ---- the YAML path format -------------------------------------------------------------
 
+# Bounds keep every value inside what MISSION_ITEM_INT carries (x/y int32 of metres x 1e4,
+# float32 params) and inside what a small multirotor mission can mean.
+_HORIZONTAL = {"min": -100_000.0, "max": 100_000.0}      # m from home
+_ALTITUDE = {"min": 0.0, "max": 10_000.0}                # m above home
+_SPEED = {"min": 0.01, "max": 100.0}                     # m/s
+_YAW = {"min": -360.0, "max": 360.0}                     # deg
+
+
 @dataclass(frozen=True)
 class Takeoff:
-    alt_m: float = field(metadata={"min": 0.1})
-    climb_speed_m_s: float | None = field(default=None, metadata={"min": 0.01})
-    yaw_deg: float | None = None
+    alt_m: float = field(metadata={**_ALTITUDE, "min": 0.1})
+    climb_speed_m_s: float | None = field(default=None, metadata=_SPEED)
+    yaw_deg: float | None = field(default=None, metadata=_YAW)
 
 
 @dataclass(frozen=True)
 class Waypoint:
-    north_m: float
-    east_m: float
-    alt_m: float = field(metadata={"min": 0.0})
-    speed_m_s: float | None = field(default=None, metadata={"min": 0.01})
-    climb_speed_m_s: float | None = field(default=None, metadata={"min": 0.01})
-    descent_speed_m_s: float | None = field(default=None, metadata={"min": 0.01})
-    yaw_deg: float | None = None
-    hold_s: float = field(default=0.0, metadata={"min": 0.0})
+    north_m: float = field(metadata=_HORIZONTAL)
+    east_m: float = field(metadata=_HORIZONTAL)
+    alt_m: float = field(metadata=_ALTITUDE)
+    speed_m_s: float | None = field(default=None, metadata=_SPEED)
+    climb_speed_m_s: float | None = field(default=None, metadata=_SPEED)
+    descent_speed_m_s: float | None = field(default=None, metadata=_SPEED)
+    yaw_deg: float | None = field(default=None, metadata=_YAW)
+    hold_s: float = field(default=0.0, metadata={"min": 0.0, "max": 86_400.0})
 
 
 @dataclass(frozen=True)
@@ -76,7 +89,7 @@ class MissionPlan:
     takeoff: Takeoff
     waypoints: tuple[Waypoint, ...] = ()
     land: bool = True
-    land_speed_m_s: float | None = field(default=None, metadata={"min": 0.01})
+    land_speed_m_s: float | None = field(default=None, metadata=_SPEED)
     description: str = ""
 
 
@@ -147,17 +160,54 @@ def is_home_marker(item: MissionItem) -> bool:
             and item.frame in (mavlink.MAV_FRAME_GLOBAL, mavlink.MAV_FRAME_GLOBAL_INT))
 
 
+_INT32 = 2 ** 31
+_FLOAT32_MAX = 3.4028234663852886e38
+# (name, largest value) of the whole-number fields, in file order (MISSION_ITEM_INT widths)
+_WHOLE_FIELDS = (("seq", 2 ** 16 - 1), ("current", 1), ("frame", 2 ** 8 - 1), ("command", 2 ** 16 - 1))
+
+
+class _BadField(ValueError):
+    """One WPL field out of range; the message names it."""
+
+
+def _whole(text: str, name: str, top: int) -> int:
+    value = int(text)
+    if not 0 <= value <= top:
+        raise _BadField(f"{name} {value} outside 0..{top}")
+    return value
+
+
+def _number(text: str, name: str, nan_ok: bool) -> float:
+    value = float(text)
+    if math.isnan(value) and nan_ok:
+        return value
+    if not (math.isfinite(value) and abs(value) <= _FLOAT32_MAX):
+        raise _BadField(f"{name} {quote(text)} is not a finite number")
+    return value
+
+
+def _wire_int(value: float, scale: float, name: str, limit: float) -> int:
+    if abs(value) > limit:
+        raise _BadField(f"{name} {value:g} outside -{limit:g}..{limit:g}")
+    scaled = round(value * scale)
+    if not -_INT32 <= scaled < _INT32:
+        raise _BadField(f"{name} {value:g} does not fit MISSION_ITEM_INT")
+    return scaled
+
+
 def _item_from_wpl_fields(f: list[str]) -> MissionItem:
-    seq, current, frame, command = (int(v) for v in f[:4])
-    p1, p2, p3, p4, x, y, z = (float(v) for v in f[4:11])
-    autocontinue = int(f[11])
+    seq, current, frame, command = (_whole(v, name, top) for v, (name, top) in zip(f[:4], _WHOLE_FIELDS))
+    p1, p2, p3, p4 = (_number(v, f"param{i}", nan_ok=True) for i, v in enumerate(f[4:8], start=1))
+    x, y, z = (_number(v, name, nan_ok=False) for v, name in zip(f[8:11], ("x", "y", "z")))
+    autocontinue = _whole(f[11], "autocontinue", 1)
     if frame in _GLOBAL_TO_INT or frame in _GLOBAL_INT_FRAMES:
-        ix, iy = round(x * _DEG_SCALE), round(y * _DEG_SCALE)
+        ix, iy = _wire_int(x, _DEG_SCALE, "latitude", 90.0), _wire_int(y, _DEG_SCALE, "longitude", 180.0)
         frame = _GLOBAL_TO_INT.get(frame, frame)
     elif frame in _LOCAL_FRAMES:
-        ix, iy = round(x * _LOCAL_SCALE), round(y * _LOCAL_SCALE)
+        limit = _INT32 / _LOCAL_SCALE
+        ix, iy = _wire_int(x, _LOCAL_SCALE, "x", limit), _wire_int(y, _LOCAL_SCALE, "y", limit)
     else:
-        ix, iy = round(x), round(y)
+        ix, iy = _wire_int(x, 1.0, "x", _INT32), _wire_int(y, 1.0, "y", _INT32)
     return MissionItem(seq, frame, command, current, autocontinue, p1, p2, p3, p4, ix, iy, z)
 
 
@@ -166,7 +216,7 @@ def parse_wpl(text: str, source: str) -> WplMission:
     lines = text.splitlines()
     header = lines[0].strip() if lines else ""
     if header != WPL_HEADER:
-        raise ConfigError(f"{source}: line 1: not a {WPL_HEADER} file (header {header!r})")
+        raise ConfigError(f"{source}: line 1: not a {WPL_HEADER} file (header {quote(header)})")
     items: list[MissionItem] = []
     for number, line in enumerate(lines[1:], start=2):
         if not line.strip() or line.lstrip().startswith("#"):
@@ -176,8 +226,10 @@ def parse_wpl(text: str, source: str) -> WplMission:
             raise ConfigError(f"{source}: line {number}: expected 12 fields, got {len(fields)}")
         try:
             items.append(_item_from_wpl_fields(fields))
+        except _BadField as exc:
+            raise ConfigError(f"{source}: line {number}: {exc}") from None
         except ValueError:
-            raise ConfigError(f"{source}: line {number}: not a number in {line.strip()!r}") from None
+            raise ConfigError(f"{source}: line {number}: not a number in {quote(line.strip())}") from None
     home = None
     if items and is_home_marker(items[0]):
         home, items = items[0], items[1:]
@@ -234,19 +286,10 @@ def localize_to_global(items, home: GeoOrigin) -> tuple[MissionItem, ...]:
 
 # ---- files ----------------------------------------------------------------------------
 
-def _read(path: Path) -> str:
-    try:
-        return path.read_text()
-    except FileNotFoundError:
-        raise ConfigError(f"{path}: file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ConfigError(f"{path}: cannot read ({getattr(exc, 'strerror', None) or exc})") from None
-
-
 def load_mission(path: str | Path) -> tuple[MissionItem, ...]:
     """Items from a WPL 110 file (recognised by its header) or a YAML path file."""
     path = Path(path)
-    text = _read(path)
+    text = read_text(path)
     if text.lstrip().startswith("QGC WPL"):
         return parse_wpl(text, str(path)).items
     if path.suffix.lower() in (".yaml", ".yml"):

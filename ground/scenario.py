@@ -20,18 +20,19 @@ from ground.report import AXES
 from mqshared.strict_yaml import ConfigError, build, load_file
 
 CONTROLLERS = ("at2fbc", "gfdtsmc", "ibsmc", "bc", "pid")
+_TIME = {"min": 0.0, "max": 1e5}     # s of sim time: a day is more than any scenario flies
 
 
 @dataclass(frozen=True)
 class FaultEvent:
-    t_s: float = field(metadata={"min": 0.0})          # seconds after the mission start
+    t_s: float = field(metadata=_TIME)          # seconds after the mission start
     motor: int = field(metadata={"min": 1, "max": 6})
     loss: float = field(metadata={"min": 0.0, "max": 1.0})   # beta: 0 healthy, 1 total loss
 
 
 @dataclass(frozen=True)
 class PlantChange:
-    t_s: float = field(metadata={"min": 0.0})
+    t_s: float = field(metadata=_TIME)
     mass_scale: float = field(default=1.0, metadata={"min": 0.1, "max": 10.0})
     inertia_scale: float = field(default=1.0, metadata={"min": 0.1, "max": 10.0})
 
@@ -75,16 +76,16 @@ class PaperTable:
 class Scenario:
     name: str
     mission: Any                        # a mission file path (YAML path format or QGC WPL) or an inline plan
-    duration_s: float = field(metadata={"min": 0.1})   # the judged window after the mission start
+    duration_s: float = field(metadata={**_TIME, "min": 0.1})   # the judged window after the mission start
     description: str = ""
-    run_s: float | None = field(default=None, metadata={"min": 0.1})   # flight length; default duration + 10 s
+    run_s: float | None = field(default=None, metadata={**_TIME, "min": 0.1})   # flight length; default duration + 10 s
     controller: str = "at2fbc"
     estimator: Literal["ekf", "truth"] = "ekf"
     model: Literal["rigid", "paper"] = "rigid"
     noise: bool = True
     seed: int = field(default=1, metadata={"min": 0})
     initial_yaw_rad: float = field(default=0.0, metadata={"min": -math.pi, "max": math.pi})
-    start_at_s: float = field(default=3.0, metadata={"min": 0.0})   # sim time of the mission start
+    start_at_s: float = field(default=3.0, metadata=_TIME)   # sim time of the mission start
     faults: tuple[FaultEvent, ...] = ()
     plant_changes: tuple[PlantChange, ...] = ()
     expectations: Expectations = Expectations()

@@ -31,7 +31,9 @@ ROTOR_XY_UNIT = ((0.0, -1.0), (-1.0, 0.0), (0.0, 1.0), (1.0, 0.0), (0.0, 0.0), (
 
 
 def _pos(**kw):
-    return field(metadata={"min": 0.0, **kw})
+    """A non-negative number; the default ceiling is far beyond any multirotor (a hostile
+    file's 1e300 is refused here, not overflowed in the physics)."""
+    return field(metadata={"min": 0.0, "max": 1e6, **kw})
 
 
 @dataclass(frozen=True)
@@ -48,9 +50,9 @@ class Rotors:
 class Airframe:
     """Rigid-body and rotor parameters of the modified quadrotor."""
 
-    mass_kg: float = field(metadata={"min": 1e-3})
+    mass_kg: float = field(metadata={"min": 1e-3, "max": 1e4})
     arm_length_m: float = _pos()
-    inertia_kg_m2: tuple[float, float, float] = field(metadata={"min": 1e-6})
+    inertia_kg_m2: tuple[float, float, float] = field(metadata={"min": 1e-6, "max": 1e4})
     rotor_inertia_kg_m2: float = _pos()
     linear_drag_n_s_m: tuple[float, float, float] = _pos()
     angular_drag_n_m_s_rad: tuple[float, float, float] = _pos()

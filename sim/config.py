@@ -9,6 +9,7 @@ Must not: import pymavlink, sockets or clocks, or print.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -32,8 +33,8 @@ class Home:
 
 @dataclass(frozen=True)
 class InitialPose:
-    position_ned_m: tuple[float, float, float]       # z <= 0 (NED); z < 0 starts airborne
-    yaw_rad: float
+    position_ned_m: tuple[float, float, float] = field(metadata={"min": -1e4, "max": 1e4})  # z <= 0 (NED)
+    yaw_rad: float = field(metadata={"min": -2 * math.pi, "max": 2 * math.pi})
 
 
 @dataclass(frozen=True)
@@ -53,7 +54,7 @@ class GyroConfig:
 @dataclass(frozen=True)
 class MagConfig:
     rate_hz: float = _rate()
-    field_ned_gauss: tuple[float, float, float]      # Earth field in NED
+    field_ned_gauss: tuple[float, float, float] = field(metadata={"min": -10.0, "max": 10.0})  # Earth field, NED
     noise_gauss: float = _nonneg()
     bias_range_gauss: float = _nonneg()
     bias_gauss: tuple[float, float, float] | None = None
@@ -90,7 +91,7 @@ class SimConfig:
     physics_rate_hz: float = _rate()
     hil_rate_hz: float = _rate()
     hil_timeout_s: float = field(metadata={"min": 0.01, "max": 60.0})   # wall time per wait
-    crash_speed_m_s: float = field(metadata={"min": 0.01})
+    crash_speed_m_s: float = field(metadata={"min": 0.01, "max": 1000.0})
     seed: int = field(metadata={"min": 0})
     home: Home
     initial: InitialPose

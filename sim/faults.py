@@ -31,16 +31,19 @@ from mqshared.strict_yaml import load_file
 HEALTHY = (0.0,) * N_ROTORS
 
 
+MAX_EVENT_TIME_S = 1e6       # ~11.6 days of sim time; keeps the microsecond clock exact
+
+
 @dataclass(frozen=True)
 class FaultEvent:
-    t_s: float = field(metadata={"min": 0.0})
+    t_s: float = field(metadata={"min": 0.0, "max": MAX_EVENT_TIME_S})
     motor: int = field(metadata={"min": 1, "max": N_ROTORS})
     loss: float = field(metadata={"min": 0.0, "max": 1.0})
 
 
 @dataclass(frozen=True)
 class PlantChange:
-    t_s: float = field(metadata={"min": 0.0})
+    t_s: float = field(metadata={"min": 0.0, "max": MAX_EVENT_TIME_S})
     mass_scale: float = field(metadata={"min": 0.1, "max": 10.0})
     inertia_scale: float = field(metadata={"min": 0.1, "max": 10.0})
 
