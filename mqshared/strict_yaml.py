@@ -33,8 +33,8 @@ import yaml
 T = TypeVar("T")
 
 MAX_FILE_BYTES = 1 << 20      # the largest file read (a WPL mission of ~15000 items)
-MAX_YAML_CHARS = 1 << 18      # the largest YAML text parsed (ours are under 6 kB)
-MAX_NODES = 10_000            # scalars + mappings + lists in one document (ours: under 130)
+MAX_YAML_CHARS = 1 << 16      # the largest YAML text parsed (ours are under 6 kB)
+MAX_NODES = 4_000             # scalars + mappings + lists in one document (ours: under 130)
 MAX_DEPTH = 32                # nested mappings/lists (ours nest 4 deep)
 QUOTE_CHARS = 40              # the most of a value an error message quotes
 INT_LIMIT = 1 << 63           # integers are 64-bit signed
@@ -61,6 +61,12 @@ class _Loader(yaml.SafeLoader):
 
     _depth = 0
     _nodes = 0
+
+    def fetch_flow_collection_start(self, TokenClass):
+        # The scanner looks ahead over every open '[' / '{' (quadratic): stop it early.
+        if self.flow_level >= MAX_DEPTH:
+            raise _Refused(f"nested deeper than {MAX_DEPTH} levels", self.get_mark())
+        super().fetch_flow_collection_start(TokenClass)
 
     def compose_node(self, parent, index):
         event = self.peek_event()

@@ -64,3 +64,24 @@ def test_errors_name_file_and_key(tmp_path, text, needle):
 def test_missing_file():
     with pytest.raises(ConfigError, match="file not found"):
         load_file("no/such.yaml", Outer)
+
+
+@pytest.mark.parametrize("text, needle", [
+    ("name: a\nname: b\nvalues: []\ninner: {gain: 1}\n", "c.yaml: not valid YAML at line 2: duplicate key 'name'"),
+    ("name: &n a\nvalues: []\ninner: {gain: 1}\n", "line 1: anchors and aliases (&name, *name) are not allowed"),
+    ("name: a\nvalues: " + "[" * 40 + "]" * 40 + "\ninner: {gain: 1}\n", "line 2: nested deeper than 32 levels"),
+    ("name: a\nvalues: []\ninner: {gain: " + "9" * 400 + "}\n", "inner.gain: " + "9" * 37 + "... "
+                                                                 "is too large for a number"),
+    ("name: " + "x" * 10_000 + "\nvalues: []\ninner: {gain: 1}\nflag: " + "y" * 10_000 + "\n",
+     "flag: expected true or false, got 'yyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyyy..."),
+])
+def test_hostile_yaml_is_refused_in_a_short_line(tmp_path, text, needle):
+    with pytest.raises(ConfigError) as err:
+        load_file(write(tmp_path, text), Outer)
+    assert needle in str(err.value) and len(str(err.value)) < len(str(tmp_path)) + 120
+
+
+def test_a_utf8_bom_is_read_as_text(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_bytes("\ufeffname: a\nvalues: [1]\ninner: {gain: 2}\n".encode())
+    assert load_file(p, Outer).inner.gain == 2.0

@@ -15,7 +15,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, fields
 from pathlib import Path
 
-from mqshared.strict_yaml import ConfigError, load_file, parse_text
+from mqshared.strict_yaml import ConfigError, load_file, parse_text, read_text
 
 DEFAULT_PATH = Path("configs/autopilot/flight.yaml")
 
@@ -69,7 +69,7 @@ def load_flight_params(path: str | Path = DEFAULT_PATH) -> FlightParams:
     can build variants; the file must say every value).
     """
     params = load_file(path, FlightParams)
-    data = parse_text(Path(path).read_text(), str(path))
+    data = parse_text(read_text(path), str(path)) or {}      # a mapping: load_file checked it
     for f in fields(FlightParams):
         if f.name not in data:
             raise ConfigError(f"{path}: {f.name}: missing key")
