@@ -273,8 +273,8 @@ class Vehicle:
         ref = out.reference
         origin = self.estimator.origin
         return VehicleSnapshot(
-            time_usec=time_usec, mode=out.mode, intended_mode=out.mode, armed=out.armed,
-            landed_state=out.landed_state, failsafe=False, hil_connected=self._hil_connected,
+            time_usec=time_usec, mode=out.mode, armed=out.armed,
+            landed_state=out.landed_state, hil_connected=self._hil_connected,
             gps_fix=origin is not None, estimator_ok=bool(est is not None and est.valid), gps=self._gps,
             prearm_ok=bool(self._hil_connected and est is not None and est.valid),
             p_W_m=est.p_W_m, v_W_m_s=est.v_W_m_s, euler_rad=est.euler_rad, omega_B_rad_s=est.omega_B_rad_s,
@@ -353,8 +353,8 @@ class Vehicle:
         """What HEARTBEAT and SYS_STATUS say right now, between control steps too."""
         c, hil = self.commander, self._hil_connected
         ok = hil and self.estimator.ready
-        return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=c.mode, intended_mode=c.mode,
-                               armed=c.armed, landed_state=c.landed_state, hil_connected=hil,
+        return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=c.mode, armed=c.armed,
+                               landed_state=c.landed_state, hil_connected=hil,
                                gps_fix=hil and self.estimator.origin is not None, estimator_ok=ok,
                                prearm_ok=ok)
 

@@ -7,7 +7,7 @@ and the figures need, with frame and unit in every name:
   in NED around its first sample, the vehicle's true start point (mqshared/geo.py;
   see finish() for why not HOME_POSITION), Euler ZYX from q_WB (mqshared/rotations.py);
 - reference: POSITION_TARGET_LOCAL_NED (the navigator's setpoint) and its yaw;
-- estimate: LOCAL_POSITION_NED; rotors: SERVO_OUTPUT_RAW 1000-2000 us -> W/W_max;
+- rotors: SERVO_OUTPUT_RAW 1000-2000 us -> W/W_max;
   virtual controls: NAMED_VALUE_FLOAT "U1".."U4" (N, N m);
 - modes from the autopilot's HEARTBEAT, the sim's SIM_MOTn_LOSS PARAM_VALUEs,
   fault COMMAND_ACKs and STATUSTEXTs as timed events.
@@ -59,8 +59,6 @@ class FlightLog:
     ref_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     ref_p_W_m: np.ndarray = field(default_factory=lambda: _empty(3))
     ref_yaw_rad: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    est_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
-    est_p_W_m: np.ndarray = field(default_factory=lambda: _empty(3))
     rotor_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     rotor_norm: np.ndarray = field(default_factory=lambda: _empty(6))
     u_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -91,12 +89,10 @@ class _Extractor:
         self.clock_s: float | None = None
         self.truth: list = []          # (t, lat_deg, lon_deg, alt_m, euler)
         self.ref_t, self.ref = [], []
-        self.est_t, self.est = [], []
         self.rotor_t, self.rotor = [], []
         self.u_rows: dict[float, list] = {}
         self.homes: list[GeoOrigin] = []
         self.log = FlightLog()
-        self._prev_hb_s: float | None = None
         self._starter_ack_s: float | None = None
         self._assembler = TextAssembler()
         self._last_seq: int | None = None
@@ -144,11 +140,8 @@ class _Extractor:
             self.ref_t.append(t)
             self.ref.append(row)
 
-    def _on_local_position_ned(self, msg, src) -> None:
-        t = msg.time_boot_ms * 1e-3
-        self._tick(t)
-        self.est_t.append(t)
-        self.est.append((msg.x, msg.y, msg.z))
+    def _on_local_position_ned(self, msg, src) -> None:     # the clock only: no figure plots the estimate
+        self._tick(msg.time_boot_ms * 1e-3)
 
     def _on_attitude(self, msg, src) -> None:
         self._tick(msg.time_boot_ms * 1e-3)
@@ -178,7 +171,6 @@ class _Extractor:
         if (self.log.mission_start_s is None and armed
                 and modes.is_mission(msg.base_mode, msg.custom_mode)):
             self.log.mission_start_s = self._starter_ack_s if self._starter_ack_s is not None else t
-        self._prev_hb_s = t
         self._starter_ack_s = None
 
     def _on_command_ack(self, msg, src) -> None:
@@ -231,7 +223,6 @@ class _Extractor:
             log.truth_t_s, log.truth_p_W_m, log.truth_euler_rad = t, v[:, :3], v[:, 3:]
         t, v = _sorted(self.ref_t, self.ref, 4)
         log.ref_t_s, log.ref_p_W_m, log.ref_yaw_rad = t, v[:, :3], v[:, 3]
-        log.est_t_s, log.est_p_W_m = _sorted(self.est_t, self.est, 3)
         log.rotor_t_s, log.rotor_norm = _sorted(self.rotor_t, self.rotor, 6)
         log.u_t_s, log.u = _sorted(list(self.u_rows), list(self.u_rows.values()), 4)
         return log
@@ -239,7 +230,7 @@ class _Extractor:
 
 # What mq-scenario's report reads when it draws no figures (its window starts at the
 # vehicle's own "mission started at t" text): a tlog reader need not build the other
-# messages (ground/tlog.py, ``decode``). The FlightLog of such a read has no estimate,
+# messages (ground/tlog.py, ``decode``). The FlightLog of such a read has no
 # rotor or U series, and its untimed events (texts, modes, ACKs, items reached) are
 # stamped on the truth and reference clock alone, up to one 50 Hz telemetry period
 # earlier than in a full read (so mission_start_s may be too). Its truth, reference,

@@ -41,7 +41,9 @@ from mqshared.mavlink_ids import LOOPBACK
 _STARTED = re.compile(r"Autostart: mission started at t = ([0-9.]+) s")
 _STOP_WAIT_S = 3.0
 _CONTROL_PERIOD_S = 0.004       # the autopilot's default control period (250 Hz)
-_TELEMETRY_PERIOD_S = 0.025     # the truth and the reference are streamed every 20 ms of sim time
+# The truth and the reference are streamed every 20 ms of sim time: a log may end up to one
+# period (and the last stamp's rounding) short of the window without anything being lost.
+_COVERAGE_SLACK_S = 0.025
 
 
 @dataclass(frozen=True)
@@ -211,7 +213,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     log = extract(read_tlog(out / "flight.tlog", None if opts.figures else REPORT_MESSAGES))
     t0 = _mission_start_s(scn, log)
     result = iae_from_log(log, t0, scn.duration_s)
-    if result["duration_s"] < scn.duration_s - _TELEMETRY_PERIOD_S:
+    if result["duration_s"] < scn.duration_s - _COVERAGE_SLACK_S:
         raise GroundError(f"scenario {scn.name}: the log covers only {result['duration_s']:.3f} s of the "
                           f"{scn.duration_s:g} s window (recording lost data?)")
     reached = {seq for _, seq in log.items_reached}

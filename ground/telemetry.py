@@ -38,7 +38,6 @@ class Tracker:
         self.losses: dict[int, float] = {}
         self.reached: list[int] = []
         self.texts: list[str] = []
-        self.armed_seen = False
         self.sim_time_s: float | None = None
         self.accepted_at_s: dict[int, float | None] = {}   # command -> sim time of its ACCEPTED ack
         self._assembler = TextAssembler()
@@ -60,9 +59,7 @@ class Tracker:
         self.msgs[kind] = msg
         if hasattr(msg, "time_boot_ms"):
             self.sim_time_s = msg.time_boot_ms * 1e-3
-        if kind == "HEARTBEAT" and modes.is_armed(msg.base_mode):
-            self.armed_seen = True
-        elif kind == "MISSION_ITEM_REACHED":
+        if kind == "MISSION_ITEM_REACHED":
             self.reached.append(msg.seq)
         elif kind == "COMMAND_ACK" and msg.result == mavlink.MAV_RESULT_ACCEPTED:
             self.accepted_at_s[msg.command] = self.sim_time_s

@@ -94,7 +94,6 @@ def test_heartbeat_and_sys_status():
         mavlink.MAV_TYPE_HEXAROTOR, mavlink.MAV_AUTOPILOT_GENERIC, mavlink.MAV_STATE_ACTIVE)
     assert hb.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED and hb.custom_mode == (4 << 16) | (4 << 24)
     assert built("heartbeat", snap(armed=False)).system_status == mavlink.MAV_STATE_STANDBY
-    assert built("heartbeat", snap(failsafe=True)).system_status == mavlink.MAV_STATE_CRITICAL
     ok, lost = built("sys_status", snap()), built("sys_status", snap(hil_connected=False))
     gyro, gps = mavlink.MAV_SYS_STATUS_SENSOR_3D_GYRO, mavlink.MAV_SYS_STATUS_SENSOR_GPS
     assert ok.onboard_control_sensors_present & gyro and ok.onboard_control_sensors_health & gyro

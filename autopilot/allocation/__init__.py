@@ -36,8 +36,8 @@ pairs' collectives rise to make room), then yaw (C is moved to make room for
 q), then thrust. What could not be allocated is reported (``unallocated``) with
 per-rotor ``saturated`` flags (x_i at 0 or at W_max,i^2).
 
-Closed form plus two Newton steps for the momentum split, plain floats (runs
-every control step). Assumes the four peripheral rotors share (Kt, Kd) and the
+Closed form plus at most six safeguarded Newton steps for the momentum split,
+plain floats (runs every control step). Assumes the four peripheral rotors share (Kt, Kd) and the
 pair shares (K't, K'd) in the nominal model (checked). Frames FRD. Units SI.
 Must not: import pymavlink, sockets or clocks, or print.
 """

@@ -70,10 +70,6 @@ class ModeDecision:
     reason: str | None = None
 
 
-def encoding(mode: FlightMode) -> ModeEncoding:
-    return _BY_MODE[mode]
-
-
 def custom_mode(mode: FlightMode) -> int:
     """HEARTBEAT.custom_mode for ``mode`` (PX4 layout)."""
     return _BY_MODE[mode].custom_mode

@@ -28,10 +28,8 @@ class VehicleSnapshot:
 
     time_usec: int                               # sim time, us since sim start
     mode: FlightMode = FlightMode.HOLD           # current flight mode (HEARTBEAT, CURRENT_MODE)
-    intended_mode: FlightMode | None = None      # last commanded mode; None = unknown (CURRENT_MODE)
     armed: bool = False
     landed_state: LandedState = LandedState.ON_GROUND
-    failsafe: bool = False                       # a failsafe is acting -> HEARTBEAT MAV_STATE_CRITICAL
     hil_connected: bool = False                  # HIL_SENSOR arriving; False -> sensors/control unhealthy
     gps_fix: bool = False                        # a 3-D GPS fix is being fused
     gps: GpsSample | None = None                 # the last HIL_GPS as received (GPS_RAW_INT); None = none yet

@@ -146,7 +146,7 @@ class TelemetryService:
         self.sw_version, self.custom_version = sw_version, custom_version
         self.last: VehicleSnapshot | None = None
         self._mission_key = None
-        self._mode_key = None
+        self._mode = None
 
     def tick(self, snapshot: VehicleSnapshot) -> list:
         """Messages to send now, for the snapshot at sim time snapshot.time_usec."""
@@ -155,10 +155,9 @@ class TelemetryService:
         mission_key = (snapshot.mission_seq, snapshot.mission_total, snapshot.mission_state)
         if self._mission_key is not None and mission_key != self._mission_key:
             ids.append(mavlink.MAVLINK_MSG_ID_MISSION_CURRENT)
-        mode_key = (snapshot.mode, snapshot.intended_mode)
-        if self._mode_key is not None and mode_key != self._mode_key:
+        if self._mode is not None and snapshot.mode != self._mode:
             ids.append(mavlink.MAVLINK_MSG_ID_CURRENT_MODE)
-        self._mission_key, self._mode_key = mission_key, mode_key
+        self._mission_key, self._mode = mission_key, snapshot.mode
         out, seen = [], set()
         for msg_id in ids:
             if msg_id in seen or msg_id not in telemetry.BUILDERS:

@@ -58,8 +58,7 @@ def _clamp(value: float, lo: int, hi: int) -> int:
 
 
 def heartbeat(s: VehicleSnapshot):
-    status = (mavlink.MAV_STATE_CRITICAL if s.failsafe
-              else mavlink.MAV_STATE_ACTIVE if s.armed else mavlink.MAV_STATE_STANDBY)
+    status = mavlink.MAV_STATE_ACTIVE if s.armed else mavlink.MAV_STATE_STANDBY
     return mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_HEXAROTOR, mavlink.MAV_AUTOPILOT_GENERIC,
                                              modes.base_mode(s.armed), modes.custom_mode(s.mode),
                                              status, MAVLINK_VERSION)
@@ -175,7 +174,8 @@ def attitude_target(s: VehicleSnapshot):
 
 
 def current_mode(s: VehicleSnapshot):
-    return modes.current_mode_message(s.mode, s.intended_mode)
+    # The commander keeps no "last commanded" mode apart from the current one: intended 0 = unknown.
+    return modes.current_mode_message(s.mode)
 
 
 def autopilot_version(sw_version: tuple[int, int, int] = (0, 1, 0), custom_version: bytes = b""):
