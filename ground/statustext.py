@@ -10,8 +10,7 @@ Must not: do I/O.
 from __future__ import annotations
 
 from mqshared.param_protocol import decode_param_id
-
-TEXT_LEN = 50        # STATUSTEXT.text is char[50]
+from mqshared.statustext import TEXT_LEN
 
 
 class TextAssembler:

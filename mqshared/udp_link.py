@@ -8,8 +8,9 @@ A datagram may carry several MAVLink messages.
 
 Addressing: ``peer`` None means "reply to whoever sent last" (``follow_sender``
 stays True); a given peer is fixed. Sending with no peer drops the message.
-Socket errors (a peer that went away, an unreachable address) are counted in
-``send_errors``, never raised: a link must survive its peer restarting.
+Socket errors (a peer that went away, an unreachable address) are swallowed,
+never raised: a link must survive its peer restarting (the peer's silence is
+what the programs' timeouts report).
 
 Binds 127.0.0.1 by default. Every wait has a timeout.
 """
@@ -62,7 +63,6 @@ class UdpLink:
         self.mav = mavlink.MAVLink(None, system_id, component_id)
         self.mav.robust_parsing = True
         self.bad_packets = 0
-        self.send_errors = 0
 
     def pack(self, msg) -> bytes:
         """Frame ``msg`` with this link's ids and next sequence number (to batch datagrams)."""
@@ -76,11 +76,11 @@ class UdpLink:
             self.send_bytes(self.pack(msg))
 
     def send_to(self, data: bytes, address: tuple[str, int]) -> None:
-        """Send ``data`` to ``address`` (one of several peers); errors are counted."""
+        """Send ``data`` to ``address`` (one of several peers); errors are swallowed."""
         try:
             self._sock.sendto(data, address)
         except OSError:
-            self.send_errors += 1
+            pass
 
     def send_bytes(self, data: bytes) -> None:
         if self.peer is None:
@@ -88,7 +88,7 @@ class UdpLink:
         try:
             self._sock.sendto(data, self.peer)
         except OSError:
-            self.send_errors += 1
+            pass
 
     def spin_until_readable(self, spin_s: float) -> bool:
         """Busy-poll up to ``spin_s`` for a datagram (True when one is waiting).
@@ -133,9 +133,7 @@ class UdpLink:
             except (BlockingIOError, InterruptedError):
                 break
             except OSError:
-                # an error queued by an earlier send (e.g. ICMP port unreachable)
-                self.send_errors += 1
-                continue
+                continue        # an error queued by an earlier send (e.g. ICMP port unreachable)
             out.append((data, addr))
         if out:
             self.last_sender = out[-1][1]

@@ -36,7 +36,6 @@ class GcsServices:
         self.missions = missions or MissionServer(system_id, component_id, statustext=self.statustext)
         self.telemetry = telemetry or TelemetryService()
         self.ftp = FtpService(system_id, component_id)
-        self.last_gcs_heartbeat_s: float | None = None
         reg = self.commands.register
         reg(mavlink.MAV_CMD_SET_MESSAGE_INTERVAL, self.telemetry.handle_set_message_interval)
         reg(mavlink.MAV_CMD_REQUEST_MESSAGE, self.telemetry.handle_request_message)
@@ -45,9 +44,7 @@ class GcsServices:
 
     def handle(self, msg, now_wall_s: float) -> list:
         """Messages to send back for one message the router gave to the vehicle."""
-        if msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
-            if msg.type == mavlink.MAV_TYPE_GCS:
-                self.last_gcs_heartbeat_s = now_wall_s
+        if msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT:     # liveness: Commander.gcs_message
             return []
         if msg.get_msgId() == mavlink.MAVLINK_MSG_ID_PING:
             # common.xml PING: target 0/0 is a request; the reply keeps time_usec and seq
