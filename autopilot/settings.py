@@ -20,7 +20,7 @@ from autopilot.estimation import ESTIMATORS, EstimatorConfig
 from autopilot.navigation import FlightParams
 from mqshared.airframe import Airframe, load_airframe
 from mqshared.resources import config_path
-from mqshared.strict_yaml import ConfigError, load_file, parse_text
+from mqshared.strict_yaml import ConfigError, load_file, parse_text, read_text
 
 
 def load_gains(name: str, path: str | Path | None = None):
@@ -43,7 +43,7 @@ def load_flight_params(path: str | Path | None = None) -> FlightParams:
     """
     path = Path(path) if path is not None else config_path("autopilot", "flight.yaml")
     params = load_file(path, FlightParams)
-    data = parse_text(path.read_text(), str(path))
+    data = parse_text(read_text(path), str(path)) or {}      # a mapping: load_file checked it
     for f in fields(FlightParams):
         if f.name not in data:
             raise ConfigError(f"{path}: {f.name}: missing key")
