@@ -36,6 +36,7 @@ def _motor5_fault_s() -> float:
 @pytest.fixture(scope="module")
 def replayed() -> ReplaySource:
     source = ReplaySource(str(TLOG), speed=0.0)      # as fast as it reads, in this thread
+    source.begin()
     source.run()
     return source
 

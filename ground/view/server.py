@@ -5,7 +5,7 @@ package data in ground/view/static/), GET /ws (frames out; control requests in w
 server was started with control on) - and the frame pump: every 1/rate_hz wall seconds one
 frame from the Source goes to every connected page as JSON. A page that connects gets a
 "hello" first: the frame version, whether control is on, the recent path of this flight
-(HISTORY_HZ rows) and the STATUSTEXTs kept so far, so a reconnect loses no picture.
+(HISTORY_HZ rows) and the STATUSTEXTs kept so far, so a reconnect loses no picture. A replay starts when the first page connects.
 
 Security (DESIGN: a page that can command the vehicle needs a token): every request must carry
 ``?token=<token>`` (compared in constant time) and a Host of 127.0.0.1/localhost on our port,
@@ -117,6 +117,7 @@ class ViewServer:
                                       "flight": self._flight, "history": list(self.history),
                                       "texts": self.texts}))
         self.clients.add(ws)
+        self.source.begin()
         try:
             async for msg in ws:
                 if msg.type == WSMsgType.TEXT:

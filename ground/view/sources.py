@@ -72,6 +72,9 @@ class Source:
         frame["error"] = self.error
         return frame
 
+    def begin(self) -> None:
+        """A page is watching (the server calls this for every page that connects)."""
+
     def start(self) -> None:
         self._thread = threading.Thread(target=self._guarded, name=f"mq-view-{self.kind}", daemon=True)
         self._thread.start()
@@ -94,7 +97,8 @@ class Source:
 
 
 class ReplaySource(Source):
-    """Plays ``path`` at ``speed`` times its sim time (0 = as fast as it reads)."""
+    """Plays ``path`` at ``speed`` times its sim time (0 = as fast as it reads), from the
+    moment the first page connects (begin()), so that nobody misses the start."""
 
     kind = "replay"
 
@@ -102,8 +106,15 @@ class ReplaySource(Source):
         super().__init__()
         self.reader = TlogReader(path)          # ValueError for a missing file, before any serving
         self.speed = speed
+        self._go = threading.Event()
+
+    def begin(self) -> None:
+        self._go.set()
 
     def run(self) -> None:
+        while not self._go.wait(0.2):
+            if self._stop.is_set():
+                return
         wall0 = sim0 = None
         for _, msg in self.reader:
             if self._stop.is_set():

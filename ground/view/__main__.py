@@ -1,0 +1,5 @@
+import sys
+
+from ground.view.cli import main
+
+sys.exit(main())
