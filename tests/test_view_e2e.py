@@ -1,0 +1,83 @@
+"""mq-view live, end to end: mq-sitl's pair (2x real time, free ports), mq-gcs flying the Task 1
+rectangle on the vehicle's telemetry port, mq-view joining as one more ground peer on the
+vehicle's listening port, the page open in chromium, and mq-gcs status on that port too while
+it flies: three ground tools at once, each receiving telemetry."""
+import re
+import subprocess
+import sys
+import time
+
+import pytest
+
+pytest.importorskip("aiohttp", reason="mq-view needs the 'view' extra (aiohttp)")
+sync_api = pytest.importorskip("playwright.sync_api", reason="browser tests need the 'viewtest' extra")
+
+from ground.sitl import SitlOptions, launch  # noqa: E402
+from mqshared.mavlink_ids import LOOPBACK  # noqa: E402
+from view_helpers import ROOT, ViewProcess, free_udp_port, launch_chromium  # noqa: E402
+
+pytestmark = [pytest.mark.e2e, pytest.mark.timeout(150)]
+MISSION = "configs/missions/task1_rectangle.yaml"      # takeoff to 3 m, then north 4 m first
+SPEEDUP = 2.0
+
+
+def _gcs(*args: str, timeout_s: float) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "ground", *args], cwd=ROOT, capture_output=True, text=True,
+                          timeout=timeout_s)
+
+
+def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry():
+    hil, gcs, listen = free_udp_port(), free_udp_port(), free_udp_port()
+    opts = SitlOptions(speedup=SPEEDUP, gcs=f"{LOOPBACK}:{gcs}", hil=f"{LOOPBACK}:{hil}",
+                       autopilot_args=("--gcs-listen", f"{LOOPBACK}:{listen}"))
+    lines: list[str] = []
+    pair = launch(opts, echo=lambda name, stream, line: lines.append(f"[{name}] {line}"))
+    view = ViewProcess("--connect", f"udpout:{LOOPBACK}:{listen}")
+    fly = None
+    samples: list[tuple[float, float]] = []        # (wall s, pos-north shown)
+    try:
+        with sync_api.sync_playwright() as pw:
+            browser = launch_chromium(pw)
+            page = browser.new_page()
+            page.goto(view.url)
+            page.wait_for_function("document.querySelector('[data-testid=mode]').textContent !== '-'",
+                                   timeout=20_000)
+            fly = subprocess.Popen([sys.executable, "-m", "ground", "--connect", f"udpin:{LOOPBACK}:{gcs}",
+                                    "fly", MISSION, "--timeout", "90"], cwd=ROOT, stdout=subprocess.PIPE,
+                                   stderr=subprocess.STDOUT, text=True)
+            status = None
+            frames0, wall0 = int(page.get_by_test_id("frames").text_content()), time.monotonic()
+            deadline = wall0 + 100.0
+            while fly.poll() is None and time.monotonic() < deadline:
+                north = page.get_by_test_id("pos-north").text_content()
+                if north != "-":
+                    samples.append((time.monotonic(), float(north)))
+                if status is None and samples and samples[-1][1] > 1.0:      # on its way north
+                    status = _gcs("--connect", f"udpout:{LOOPBACK}:{listen}", "status", "--once", timeout_s=20)
+                    north_after = float(page.get_by_test_id("pos-north").text_content())
+                time.sleep(0.2)
+            frame_rate_hz = (int(page.get_by_test_id("frames").text_content()) - frames0) / (
+                time.monotonic() - wall0)
+            link = page.get_by_test_id("link").text_content()
+            browser.close()
+        fly_out = fly.communicate(timeout=10)[0] if fly.poll() is not None else "(still flying)"
+    finally:
+        if fly is not None and fly.poll() is None:
+            fly.kill()
+            fly.wait(5)
+        view_code = view.stop()
+        pair.stop()
+    assert fly.returncode == 0, fly_out[-800:]
+    assert view_code == 0, view.output[-5:]
+    norths = [n for _, n in samples]
+    assert max(norths) > 3.5, norths                  # the rectangle's north side is at 4 m
+    assert abs(norths[-1]) < 1.0, norths              # and it came back to land at home
+    # mq-gcs status, another peer on the same port at the same time, saw the same vehicle there
+    assert status is not None and status.returncode == 0, (status.stdout, status.stderr) if status else None
+    match = re.search(r"position N (-?[\d.]+)", status.stdout)
+    assert match, status.stdout
+    assert abs(float(match.group(1)) - north_after) < 1.0, (status.stdout, north_after)
+    assert frame_rate_hz >= 10.0, frame_rate_hz
+    assert link == "link ok", link
+    print(f"view e2e: page at {frame_rate_hz:.1f} frames/s, pos-north max {max(norths):.2f} m, "
+          f"status N {match.group(1)} vs page {north_after:.2f}", file=sys.stderr)
