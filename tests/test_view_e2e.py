@@ -1,7 +1,8 @@
 """mq-view live, end to end: mq-sitl's pair (2x real time, free ports), mq-gcs flying the Task 1
 rectangle on the vehicle's telemetry port, mq-view joining as one more ground peer on the
 vehicle's listening port, the page open in chromium, and mq-gcs status on that port too while
-it flies: three ground tools at once, each receiving telemetry."""
+it flies: three ground tools at once, each receiving telemetry. Once landed, the page's control
+panel (--control) injects and clears a fault and asks for a landing, and shows each ACK."""
 import re
 import subprocess
 import sys
@@ -26,13 +27,29 @@ def _gcs(*args: str, timeout_s: float) -> subprocess.CompletedProcess:
                           timeout=timeout_s)
 
 
+def _use_the_control_panel(page) -> list[str]:
+    """Inject and clear a fault and ask for a landing through the page's panel; the ACKs it shows."""
+    assert page.locator("#control").is_visible()
+    page.fill("#ctl-motor", "3")
+    page.fill("#ctl-loss", "0.3")
+    page.click("button[data-cmd=fault_inject]")
+    page.wait_for_function("document.querySelector('[data-testid=fault-3]').textContent === '0.30'",
+                           timeout=10_000)
+    page.click("button[data-cmd=fault_clear]")
+    page.wait_for_function("document.querySelector('[data-testid=fault-3]').textContent === '0.00'",
+                           timeout=10_000)
+    page.click("button[data-cmd=land]")
+    page.wait_for_function("document.querySelectorAll('[data-testid=acks] li').length >= 3", timeout=15_000)
+    return list(reversed(page.locator("[data-testid=acks] li").all_text_contents()))
+
+
 def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry():
     hil, gcs, listen = free_udp_port(), free_udp_port(), free_udp_port()
     opts = SitlOptions(speedup=SPEEDUP, gcs=f"{LOOPBACK}:{gcs}", hil=f"{LOOPBACK}:{hil}",
                        autopilot_args=("--gcs-listen", f"{LOOPBACK}:{listen}"))
     lines: list[str] = []
     pair = launch(opts, echo=lambda name, stream, line: lines.append(f"[{name}] {line}"))
-    view = ViewProcess("--connect", f"udpout:{LOOPBACK}:{listen}")
+    view = ViewProcess("--connect", f"udpout:{LOOPBACK}:{listen}", "--control")
     fly = None
     samples: list[tuple[float, float]] = []        # (wall s, pos-north shown)
     try:
@@ -59,6 +76,7 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
             frame_rate_hz = (int(page.get_by_test_id("frames").text_content()) - frames0) / (
                 time.monotonic() - wall0)
             link = page.get_by_test_id("link").text_content()
+            acks = _use_the_control_panel(page) if fly.poll() == 0 else []
             browser.close()
         fly_out = fly.communicate(timeout=10)[0] if fly.poll() is not None else "(still flying)"
     finally:
@@ -79,5 +97,8 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
     assert abs(float(match.group(1)) - north_after) < 1.0, (status.stdout, north_after)
     assert frame_rate_hz >= 10.0, frame_rate_hz
     assert link == "link ok", link
+    assert acks[0] == "fault_inject: ACCEPTED: motor 3 loss 0.3", acks
+    assert acks[1] == "fault_clear: ACCEPTED: motor 3 healthy", acks
+    assert acks[2].startswith("land: "), acks           # on the ground: ACCEPTED or refused, with the reason
     print(f"view e2e: page at {frame_rate_hz:.1f} frames/s, pos-north max {max(norths):.2f} m, "
           f"status N {match.group(1)} vs page {north_after:.2f}", file=sys.stderr)

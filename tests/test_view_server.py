@@ -175,3 +175,12 @@ def test_cli_bad_input_is_one_line_and_exit_2(capsys):
     assert cli.main(["--connect", "bogus"]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 4 and all(line.startswith("mq-view: ") for line in err), err
+
+
+def test_the_vehicles_effectiveness_estimates_are_passed_on_when_sent():
+    b = FrameBuilder()
+    assert b.frame(None, None)["eff"] == [None] * 6
+    msg = mavlink.MAVLink_named_value_float_message(1000, b"MOT5_EFF", 0.48)
+    msg.pack(mavlink.MAVLink(None, srcSystem=SYSTEM_ID, srcComponent=AUTOPILOT_COMPONENT))
+    b.feed(msg)
+    assert b.frame(None, None)["eff"] == [None, None, None, None, 0.48, None]

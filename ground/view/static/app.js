@@ -89,7 +89,9 @@ function onFrame(f) {
     cell.dataset.since = since === null ? "" : String(since);
     cell.title = since === null ? "" : `seen at sim t = ${since.toFixed(2)} s`;
     cell.className = loss ? "faulty" : "";
-    $(`eff-${m}`).textContent = fmt(f.eff[m - 1], 2);
+    const k = f.eff[m - 1], eff = $(`eff-${m}`);           // k = 1 - beta (DESIGN: MOTn_EFF)
+    eff.textContent = k === null ? "-" : fmt(1 - k, 2);
+    eff.title = k === null ? "the vehicle sends no MOT" + m + "_EFF" : `MOT${m}_EFF k = ${k.toFixed(3)}`;
   }
   if (f.error) setLink(`source error: ${f.error}`, false);
   else if (f.source === "replay") setLink(f.ended ? "replay ended" : "replay", true);
