@@ -184,3 +184,18 @@ def test_the_vehicles_effectiveness_estimates_are_passed_on_when_sent():
     msg.pack(mavlink.MAVLink(None, srcSystem=SYSTEM_ID, srcComponent=AUTOPILOT_COMPONENT))
     b.feed(msg)
     assert b.frame(None, None)["eff"] == [None, None, None, None, 0.48, None]
+
+
+def test_a_silent_vehicle_shows_its_link_age_and_the_rtf_is_sim_per_wall_second():
+    from ground.view.sources import Source
+    now = [100.0]
+    source = Source(clock=lambda: now[0])
+    assert source.frame()["link_s"] is None                  # no vehicle yet
+    source.push(_position(10_000, 1.0))
+    source.frame()
+    now[0] += 1.0
+    source.push(_position(12_000, 1.0))                      # 2 s of sim in 1 s of wall
+    assert source.frame()["rtf"] == 2.0
+    now[0] += 7.5                                            # then silence
+    frame = source.frame()
+    assert frame["link_s"] == 7.5 and frame["rtf"] is None   # nothing in the last 2 s to rate

@@ -35,7 +35,8 @@ class Source:
 
     kind = "source"
 
-    def __init__(self) -> None:
+    def __init__(self, clock: Callable[[], float] = time.monotonic) -> None:
+        self.clock = clock                      # wall seconds (a test passes its own)
         self.builder = FrameBuilder()
         self._lock = threading.Lock()
         self._stop = threading.Event()
@@ -49,10 +50,10 @@ class Source:
         with self._lock:
             self.builder.feed(msg)
             if msg.get_srcSystem() == SYSTEM_ID:
-                self._last_msg_wall = time.monotonic()
+                self._last_msg_wall = self.clock()
 
     def frame(self, texts_after: int = 0) -> dict:
-        now = time.monotonic()
+        now = self.clock()
         with self._lock:
             flight = self.builder.state.flight
             t = self.builder.state.sim_time_s
