@@ -21,6 +21,7 @@ from ground.interrupts import signals_interrupt
 from ground.report import AXES, UNITS
 from ground.scenario import CONTROLLERS, load_scenario
 from ground.scenario_run import RunOptions, run_scenario
+from ground.view import start_view
 from mqshared.strict_yaml import ConfigError
 
 
@@ -56,8 +57,14 @@ def _fmt_value(v) -> str:
 def _run(args) -> int:
     scn, items = load_scenario(args.file)
     out = Path(args.out) if args.out else Path("runs") / scn.name
-    report = run_scenario(scn, items, RunOptions(out, args.controller, args.estimator, args.speedup, args.seed,
-                                                 figures=not args.no_figures))
+    view = start_view("mq-scenario") if args.view else None      # mq-view's page on this run's vehicle
+    try:
+        report = run_scenario(scn, items, RunOptions(out, args.controller, args.estimator, args.speedup, args.seed,
+                                                     figures=not args.no_figures,
+                                                     gcs_listen_port=view.vehicle_port if view else None))
+    finally:
+        if view is not None:
+            view.close()
     print(summary_text(report))
     print(f"\nreport: {out / 'report.json'}\nlog: {out / 'flight.tlog'}")
     if report.get("figures"):
@@ -150,6 +157,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--speedup", type=_speedup, default=0.0, help="times real time; 0 = flat out (default)")
     r.add_argument("--seed", type=_seed)
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    r.add_argument("--view", action="store_true", help="serve mq-view's live page on this run's vehicle")
     t = sub.add_parser("table", help="run scenarios x controllers, print a Table-3-style table")
     t.add_argument("files", nargs="+")
     t.add_argument("--controllers", default=",".join(CONTROLLERS))

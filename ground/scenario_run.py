@@ -53,6 +53,7 @@ class RunOptions:
     seed: int | None = None
     figures: bool = True
     wall_limit_s: float = 300.0         # a run that takes longer than this is abandoned
+    gcs_listen_port: int | None = None  # the vehicle's port for more ground peers (None: a free one)
 
 
 def free_udp_ports(n: int) -> list[int]:
@@ -114,6 +115,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     estimator = opts.estimator or scn.estimator
     seed = scn.seed if opts.seed is None else opts.seed
     hil, gcs, listen = free_udp_ports(3)
+    listen = opts.gcs_listen_port or listen
     faults_path = out / "faults.yaml"
     faults_path.write_text(sim_schedule_yaml(scn))
     summary_path = out / "sim_summary.json"

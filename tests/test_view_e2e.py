@@ -102,3 +102,60 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
     assert acks[2].startswith("land: "), acks           # on the ground: ACCEPTED or refused, with the reason
     print(f"view e2e: page at {frame_rate_hz:.1f} frames/s, pos-north max {max(norths):.2f} m, "
           f"status N {match.group(1)} vs page {north_after:.2f}", file=sys.stderr)
+
+
+SHORT_SCENARIO = """
+name: view_short
+mission:
+  takeoff: {alt_m: 1.5, climb_speed_m_s: 1.0, yaw_deg: 0.0}
+  waypoints:
+    - {north_m: 0.5, east_m: 0.0, alt_m: 1.5, speed_m_s: 0.5, hold_s: 1.0}
+  land: false
+duration_s: 4.0
+run_s: 4.5
+estimator: truth
+noise: false
+start_at_s: 0.5
+faults:
+  - {t_s: 2.0, motor: 4, loss: 0.2}
+"""
+
+
+def test_mq_scenario_run_view_serves_the_runs_own_telemetry(tmp_path):
+    import asyncio
+    import json
+
+    import aiohttp
+
+    path = tmp_path / "s.yaml"
+    path.write_text(SHORT_SCENARIO)
+    run = subprocess.Popen([sys.executable, "-m", "ground.scenario_cli", "run", str(path), "--out",
+                            str(tmp_path / "out"), "--no-figures", "--view", "--speedup", "1"],
+                           cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        first = run.stdout.readline()
+        assert "live view on http://127.0.0.1:" in first, first
+        ws_url = first.split()[4].replace("http://", "ws://").replace("/?", "/ws?")
+
+        async def watch() -> list[dict]:
+            frames = []
+            async with aiohttp.ClientSession() as session:
+                async with session.ws_connect(ws_url) as ws:
+                    async for msg in ws:
+                        frame = json.loads(msg.data)
+                        if frame["type"] == "frame":
+                            frames.append(frame)
+                        if frame.get("loss", [None] * 6)[3] == 0.2:
+                            return frames
+            return frames
+        frames = asyncio.run(asyncio.wait_for(watch(), 30.0))
+        rest = run.communicate(timeout=30)[0]
+    finally:
+        if run.poll() is None:
+            run.kill()
+            run.wait(5)
+    assert run.returncode == 0, rest[-500:]
+    live = [f for f in frames if f["armed"]]
+    assert live and live[-1]["t"] >= 2.5 and live[-1]["loss"][3] == 0.2     # the fault at 0.5 + 2.0 s
+    assert live[-1]["est"] is not None and live[-1]["rtf"] is not None
+    assert "PASSED" in rest

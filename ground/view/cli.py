@@ -75,7 +75,7 @@ async def _serve(server, port: int) -> None:
     except OSError as exc:
         await runner.cleanup()
         raise GroundError(f"cannot listen on {LOOPBACK}:{port}: {exc.strerror or exc} (try --port 0)") from None
-    server.port = site._server.sockets[0].getsockname()[1]
+    server.port = runner.addresses[0][1]
     print(f"{PROG}: serving {server.source.kind} view on http://{LOOPBACK}:{server.port}/?token={server.token}",
           flush=True)
     stop = asyncio.Event()
