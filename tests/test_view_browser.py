@@ -6,7 +6,6 @@ own script records every change of fault-5 with the sim time shown beside it, so
 asserted does not depend on how fast this machine is."""
 import urllib.error
 import urllib.request
-from pathlib import Path
 
 import pytest
 

@@ -147,7 +147,7 @@ class FrameBuilder:
         if s.losses.get(motor) != beta:
             s.losses[motor] = beta
             s.loss_since_s[motor] = s.sim_time_s
-        
+
     def _on_named_value_float(self, msg, comp) -> None:
         match = _EFF.match(decode_param_id(msg.name))
         if match and comp == AUTOPILOT_COMPONENT:
