@@ -25,7 +25,7 @@ from playwright.sync_api import sync_playwright  # noqa: E402
 
 from ground.sitl import SitlOptions, launch  # noqa: E402
 from mqshared.mavlink_ids import LOOPBACK  # noqa: E402
-from view_helpers import ViewProcess, free_udp_port, launch_chromium  # noqa: E402
+from view_helpers import CHROMIUM, ViewProcess, free_udp_port, launch_chromium  # noqa: E402
 
 
 def cpu_s(pid: int) -> float:
@@ -37,6 +37,8 @@ def main() -> None:
     p = argparse.ArgumentParser()
     p.add_argument("--window", type=float, default=20.0, help="wall seconds measured (default 20)")
     args = p.parse_args()
+    if not CHROMIUM.exists():
+        sys.exit(f"view_live: {CHROMIUM} is missing (apt-get install chromium)")
     hil, gcs, listen = free_udp_port(), free_udp_port(), free_udp_port()
     opts = SitlOptions(speedup=1.0, gcs=f"{LOOPBACK}:{gcs}", hil=f"{LOOPBACK}:{hil}",
                        autopilot_args=("--gcs-listen", f"{LOOPBACK}:{listen}"))

@@ -42,6 +42,10 @@ _GLOBAL_FRAMES = {mavlink.MAV_FRAME_GLOBAL_INT, mavlink.MAV_FRAME_GLOBAL_RELATIV
 _NAV_COMMANDS = {mavlink.MAV_CMD_NAV_WAYPOINT, mavlink.MAV_CMD_NAV_TAKEOFF, mavlink.MAV_CMD_NAV_LAND}
 
 
+def _is_mission(msg) -> bool:
+    return getattr(msg, "mission_type", mavlink.MAV_MISSION_TYPE_MISSION) == mavlink.MAV_MISSION_TYPE_MISSION
+
+
 def _r(v: float | None, digits: int = 3):
     return None if v is None or not math.isfinite(v) else round(v, digits)
 
@@ -83,8 +87,8 @@ class FrameBuilder:
     def feed(self, msg) -> None:
         kind = msg.get_type()
         if msg.get_srcSystem() != SYSTEM_ID:
-            if kind == "MISSION_ITEM_INT":            # a ground station uploading the mission
-                self._on_item(msg)
+            if kind in ("MISSION_COUNT", "MISSION_ITEM_INT"):    # a ground station uploading the mission
+                getattr(self, f"_on_{kind.lower()}")(msg, None)
             return
         comp = msg.get_srcComponent()
         if comp not in (AUTOPILOT_COMPONENT, SIM_COMPONENT):
@@ -157,14 +161,16 @@ class FrameBuilder:
         self.state.progress = (msg.seq, msg.total)
 
     def _on_mission_count(self, msg, comp) -> None:
-        self.state.items = {}
+        if _is_mission(msg):
+            self.state.items = {}
 
     def _on_mission_item_int(self, msg, comp) -> None:
-        self._on_item(msg)
-
-    def _on_item(self, msg) -> None:
-        if getattr(msg, "mission_type", mavlink.MAV_MISSION_TYPE_MISSION) == mavlink.MAV_MISSION_TYPE_MISSION:
+        if _is_mission(msg):
             self.state.items[msg.seq] = msg
+
+    def set_mission(self, items) -> None:
+        """The mission as downloaded (ground/missions_format.MissionItem: the MISSION_ITEM_INT fields)."""
+        self.state.items = {it.seq: it for it in items}
 
     def _on_home_position(self, msg, comp) -> None:
         self.state.home = GeoOrigin(msg.latitude * 1e-7, msg.longitude * 1e-7, msg.altitude * 1e-3)

@@ -42,7 +42,7 @@ class Source:
         self._stop = threading.Event()
         self._thread: threading.Thread | None = None
         self._last_msg_wall: float | None = None
-        self._clock: collections.deque = collections.deque()     # (wall, sim t) for the RTF
+        self._rtf_samples: collections.deque = collections.deque()     # (wall s, sim t s, flight)
         self.ended = False
         self.error: str | None = None
 
@@ -58,14 +58,14 @@ class Source:
             flight = self.builder.state.flight
             t = self.builder.state.sim_time_s
             if t is not None:
-                if self._clock and self._clock[-1][2] != flight:
-                    self._clock.clear()
-                self._clock.append((now, t, flight))
-            while self._clock and now - self._clock[0][0] > RTF_WINDOW_S:
-                self._clock.popleft()
+                if self._rtf_samples and self._rtf_samples[-1][2] != flight:
+                    self._rtf_samples.clear()
+                self._rtf_samples.append((now, t, flight))
+            while self._rtf_samples and now - self._rtf_samples[0][0] > RTF_WINDOW_S:
+                self._rtf_samples.popleft()
             rtf = None
-            if len(self._clock) >= 2 and (dw := self._clock[-1][0] - self._clock[0][0]) > 0.5:
-                rtf = (self._clock[-1][1] - self._clock[0][1]) / dw
+            if len(self._rtf_samples) >= 2 and (dw := self._rtf_samples[-1][0] - self._rtf_samples[0][0]) > 0.5:
+                rtf = (self._rtf_samples[-1][1] - self._rtf_samples[0][1]) / dw
             age = None if self._last_msg_wall is None else now - self._last_msg_wall
             frame = self.builder.frame(age, rtf, texts_after)
         frame["source"] = self.kind
@@ -181,8 +181,7 @@ class LiveSource(Source):
         except GroundError:
             return                               # tried again in MISSION_RETRY_S
         with self._lock:
-            for it in items:                     # the builder takes message-shaped items
-                self.builder.state.items[it.seq] = it
+            self.builder.set_mission(items)
 
     def submit(self, request: dict, reply: Reply) -> None:
         """Queue a control request; ``reply(result)`` is called from the reading thread."""
