@@ -132,3 +132,29 @@ def test_requests_without_the_token_are_refused(view):
         assert err.value.code == 403, url
     with urllib.request.urlopen(view.url, timeout=5) as ok:
         assert ok.status == 200
+
+
+def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age():
+    import socket
+
+    from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
+    from view_helpers import free_udp_port
+
+    port = free_udp_port()
+    live = ViewProcess("--connect", f"udpin:127.0.0.1:{port}")
+    try:
+        with sync_api.sync_playwright() as pw:
+            browser = launch_chromium(pw)
+            pg = browser.new_page()
+            pg.goto(live.url)
+            pg.get_by_test_id("link").filter(has_text="no link yet").wait_for(timeout=10_000)
+            packer = mavlink.MAVLink(None, srcSystem=SYSTEM_ID, srcComponent=AUTOPILOT_COMPONENT)
+            beat = mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_HEXAROTOR, mavlink.MAV_AUTOPILOT_GENERIC,
+                                                     0, 0, mavlink.MAV_STATE_STANDBY, 3).pack(packer)
+            with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+                s.sendto(beat, ("127.0.0.1", port))          # one HEARTBEAT, then silence
+            pg.get_by_test_id("armed").filter(has_text="disarmed").wait_for(timeout=10_000)
+            pg.get_by_test_id("link").filter(has_text="no link, 3 s").wait_for(timeout=10_000)
+            browser.close()
+    finally:
+        assert live.stop() == 0, live.output[-5:]

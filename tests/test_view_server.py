@@ -199,3 +199,27 @@ def test_a_silent_vehicle_shows_its_link_age_and_the_rtf_is_sim_per_wall_second(
     now[0] += 7.5                                            # then silence
     frame = source.frame()
     assert frame["link_s"] == 7.5 and frame["rtf"] is None   # nothing in the last 2 s to rate
+
+
+def _item(seq: int, north_m: float, src_system: int):
+    msg = mavlink.MAVLink_mission_item_int_message(
+        SYSTEM_ID, AUTOPILOT_COMPONENT, seq, mavlink.MAV_FRAME_LOCAL_NED, mavlink.MAV_CMD_NAV_WAYPOINT, 0, 1,
+        0.0, 0.0, 0.0, 0.0, round(north_m * 1e4), 0, -2.0, mavlink.MAV_MISSION_TYPE_MISSION)
+    msg.pack(mavlink.MAVLink(None, srcSystem=src_system, srcComponent=190))
+    return msg
+
+
+def _count(n: int, src_system: int):
+    msg = mavlink.MAVLink_mission_count_message(SYSTEM_ID, AUTOPILOT_COMPONENT, n, mavlink.MAV_MISSION_TYPE_MISSION)
+    msg.pack(mavlink.MAVLink(None, srcSystem=src_system, srcComponent=190))
+    return msg
+
+
+def test_a_ground_stations_new_upload_replaces_the_mission_shown():
+    b = FrameBuilder()
+    for msg in (_count(2, 255), _item(0, 1.0, 255), _item(1, 2.0, 255)):
+        b.feed(msg)
+    assert b.frame(None, None)["mission"] == [[1.0, 0.0], [2.0, 0.0]]
+    for msg in (_count(1, 255), _item(0, 5.0, 255)):
+        b.feed(msg)
+    assert b.frame(None, None)["mission"] == [[5.0, 0.0]]
