@@ -108,7 +108,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
     except GroundError as exc:
-        print(f"{PROG}: {exc}", file=sys.stderr)
+        hint = "; beside another ground station use --connect udpout:127.0.0.1:14580" if "in use" in str(exc) else ""
+        print(f"{PROG}: {exc}{hint}", file=sys.stderr)
         return 1
     server = ViewServer(source, new_token(), control=args.control, rate_hz=args.rate)
     source.start()
