@@ -19,9 +19,10 @@ import sys
 
 from ground.connection import DEFAULT_URL
 from ground.errors import GroundError
-from mqshared.mavlink_ids import LOOPBACK
+from mqshared.mavlink_ids import AUTOPILOT_GCS_PORT, LOOPBACK
 
 PROG = "mq-view"
+PEER_URL = f"udpout:{LOOPBACK}:{AUTOPILOT_GCS_PORT}"     # the vehicle's port for further ground tools
 DEFAULT_PORT = 8765
 
 
@@ -53,7 +54,7 @@ def build_parser() -> argparse.ArgumentParser:
     src = p.add_mutually_exclusive_group()
     src.add_argument("--connect", default=DEFAULT_URL, metavar="URL",
                      help=f"MAVLink link to the vehicle (default {DEFAULT_URL}; with mq-gcs on that port "
-                          "use udpout:127.0.0.1:14580)")
+                          f"use {PEER_URL})")
     src.add_argument("--replay", metavar="FILE.tlog", help="play a recorded flight instead")
     p.add_argument("--speed", type=_number(0.0, 1000.0), default=1.0, metavar="X",
                    help="replay at X times sim time (default 1)")
@@ -108,7 +109,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{PROG}: {exc}", file=sys.stderr)
         return 2
     except GroundError as exc:
-        hint = "; beside another ground station use --connect udpout:127.0.0.1:14580" if "in use" in str(exc) else ""
+        hint = f"; beside another ground station use --connect {PEER_URL}" if "in use" in str(exc) else ""
         print(f"{PROG}: {exc}{hint}", file=sys.stderr)
         return 1
     server = ViewServer(source, new_token(), control=args.control, rate_hz=args.rate)
