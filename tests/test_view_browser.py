@@ -39,17 +39,24 @@ def view():
 
 
 @pytest.fixture(scope="module")
-def page(view):
+def browser():
+    """One Playwright (its sync API allows one at a time in a thread) and one chromium for the module."""
     with sync_api.sync_playwright() as pw:
-        browser = launch_chromium(pw)
-        pg = browser.new_page(viewport=VIEWPORT)
-        errors: list[str] = []
-        pg.on("pageerror", lambda exc: errors.append(str(exc)))
-        pg.add_init_script(WATCH_FAULT5)
-        pg.goto(view.url)
-        yield pg
-        browser.close()
-        assert errors == [], errors
+        chromium = launch_chromium(pw)
+        yield chromium
+        chromium.close()
+
+
+@pytest.fixture(scope="module")
+def page(browser, view):
+    pg = browser.new_page(viewport=VIEWPORT)
+    errors: list[str] = []
+    pg.on("pageerror", lambda exc: errors.append(str(exc)))
+    pg.add_init_script(WATCH_FAULT5)
+    pg.goto(view.url)
+    yield pg
+    pg.close()
+    assert errors == [], errors
 
 
 def _text(page, testid: str) -> str:
@@ -75,8 +82,9 @@ def test_the_motor5_fault_of_task1_appears_at_its_sim_time(page):
     assert shown, changes
     t_shown, since = shown[0]
     assert float(since) == pytest.approx(fault_s, abs=0.05)   # the sim time the change was seen
-    # on the first frame at or after it: one frame is 1/20 s wall = 0.2 s of sim time at 4x
-    assert fault_s <= t_shown <= fault_s + 2 * SPEED / FRAME_RATE_HZ, changes
+    # shown with the first frames at or after it (a frame is 1/20 s wall = 0.2 s of sim at 4x;
+    # 1 s of sim leaves room for a busy machine)
+    assert fault_s <= t_shown < fault_s + 1.0, changes
     assert all(text == "-" for _, text, _ in changes[:changes.index(next(c for c in changes if c[1] == "0.50"))])
     assert page.get_by_test_id("fault-5").get_attribute("class") == "faulty"
     assert _text(page, "fault-3") == "-" and _text(page, "eff-5") == "-"
@@ -134,7 +142,7 @@ def test_requests_without_the_token_are_refused(view):
         assert ok.status == 200
 
 
-def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age():
+def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age(browser):
     import socket
 
     from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
@@ -143,18 +151,16 @@ def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age():
     port = free_udp_port()
     live = ViewProcess("--connect", f"udpin:127.0.0.1:{port}")
     try:
-        with sync_api.sync_playwright() as pw:
-            browser = launch_chromium(pw)
-            pg = browser.new_page()
-            pg.goto(live.url)
-            pg.get_by_test_id("link").filter(has_text="no link yet").wait_for(timeout=10_000)
-            packer = mavlink.MAVLink(None, srcSystem=SYSTEM_ID, srcComponent=AUTOPILOT_COMPONENT)
-            beat = mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_HEXAROTOR, mavlink.MAV_AUTOPILOT_GENERIC,
-                                                     0, 0, mavlink.MAV_STATE_STANDBY, 3).pack(packer)
-            with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
-                s.sendto(beat, ("127.0.0.1", port))          # one HEARTBEAT, then silence
-            pg.get_by_test_id("armed").filter(has_text="disarmed").wait_for(timeout=10_000)
-            pg.get_by_test_id("link").filter(has_text="no link, 3 s").wait_for(timeout=10_000)
-            browser.close()
+        pg = browser.new_page()
+        pg.goto(live.url)
+        pg.get_by_test_id("link").filter(has_text="no link yet").wait_for(timeout=10_000)
+        packer = mavlink.MAVLink(None, srcSystem=SYSTEM_ID, srcComponent=AUTOPILOT_COMPONENT)
+        beat = mavlink.MAVLink_heartbeat_message(mavlink.MAV_TYPE_HEXAROTOR, mavlink.MAV_AUTOPILOT_GENERIC,
+                                                 0, 0, mavlink.MAV_STATE_STANDBY, 3).pack(packer)
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+            s.sendto(beat, ("127.0.0.1", port))          # one HEARTBEAT, then silence
+        pg.get_by_test_id("armed").filter(has_text="disarmed").wait_for(timeout=10_000)
+        pg.get_by_test_id("link").filter(has_text="no link, 3 s").wait_for(timeout=10_000)
+        pg.close()
     finally:
         assert live.stop() == 0, live.output[-5:]

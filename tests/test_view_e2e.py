@@ -69,7 +69,7 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
                 north = page.get_by_test_id("pos-north").text_content()
                 if north != "-":
                     samples.append((time.monotonic(), float(north)))
-                if status is None and samples and samples[-1][1] > 1.0:      # on its way north
+                if status is None and samples and samples[-1][1] > 3.5:      # on the north side (N 4 m)
                     status = _gcs("--connect", f"udpout:{LOOPBACK}:{listen}", "status", "--once", timeout_s=20)
                     north_after = float(page.get_by_test_id("pos-north").text_content())
                 time.sleep(0.2)

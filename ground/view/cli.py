@@ -77,12 +77,12 @@ async def _serve(server, port: int) -> None:
         await runner.cleanup()
         raise GroundError(f"cannot listen on {LOOPBACK}:{port}: {exc.strerror or exc} (try --port 0)") from None
     server.port = runner.addresses[0][1]
-    print(f"{PROG}: serving {server.source.kind} view on http://{LOOPBACK}:{server.port}/?token={server.token}",
-          flush=True)
     stop = asyncio.Event()
     loop = asyncio.get_running_loop()
-    for sig in (signal.SIGINT, signal.SIGTERM):
+    for sig in (signal.SIGINT, signal.SIGTERM):      # before the URL: whoever reads it may stop us at once
         loop.add_signal_handler(sig, stop.set)
+    print(f"{PROG}: serving {server.source.kind} view on http://{LOOPBACK}:{server.port}/?token={server.token}",
+          flush=True)
     try:
         await stop.wait()
     finally:
