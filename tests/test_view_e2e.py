@@ -22,9 +22,11 @@ MISSION = "configs/missions/task1_rectangle.yaml"      # takeoff to 3 m, then no
 SPEEDUP = 2.0
 
 
-def _gcs(*args: str, timeout_s: float) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "ground", *args], cwd=ROOT, capture_output=True, text=True,
-                          timeout=timeout_s)
+def _at(samples: list[tuple[float, float]], t: float) -> float:
+    """The page's pos-north at sim time ``t``, linear between the samples around it."""
+    after = next(i for i, (ts, _) in enumerate(samples) if ts >= t)
+    (t0, n0), (t1, n1) = samples[after - 1], samples[after]
+    return n0 if t1 == t0 else n0 + (n1 - n0) * (t - t0) / (t1 - t0)
 
 
 def _use_the_control_panel(page) -> list[str]:
@@ -51,7 +53,7 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
     pair = launch(opts, echo=lambda name, stream, line: lines.append(f"[{name}] {line}"))
     view = ViewProcess("--connect", f"udpout:{LOOPBACK}:{listen}", "--control")
     fly = None
-    samples: list[tuple[float, float]] = []        # (wall s, pos-north shown)
+    samples: list[tuple[float, float]] = []        # (sim-time, pos-north) as the page showed them
     try:
         with sync_api.sync_playwright() as pw:
             browser = launch_chromium(pw)
@@ -66,13 +68,15 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
             frames0, wall0 = int(page.get_by_test_id("frames").text_content()), time.monotonic()
             deadline = wall0 + 100.0
             while fly.poll() is None and time.monotonic() < deadline:
-                north = page.get_by_test_id("pos-north").text_content()
-                if north != "-":
-                    samples.append((time.monotonic(), float(north)))
-                if status is None and samples and samples[-1][1] > 3.5:      # on the north side (N 4 m)
-                    status = _gcs("--connect", f"udpout:{LOOPBACK}:{listen}", "status", "--once", timeout_s=20)
-                    north_after = float(page.get_by_test_id("pos-north").text_content())
-                time.sleep(0.2)
+                shown = page.evaluate("['sim-time', 'pos-north'].map(id => "
+                                      "document.querySelector(`[data-testid=${id}]`).textContent)")
+                if "-" not in shown:
+                    samples.append((float(shown[0]), float(shown[1])))
+                if status is None and samples and samples[-1][1] > 1.0:      # on its way north
+                    status = subprocess.Popen([sys.executable, "-m", "ground", "--connect",
+                                               f"udpout:{LOOPBACK}:{listen}", "status", "--once"], cwd=ROOT,
+                                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                time.sleep(0.1)
             frame_rate_hz = (int(page.get_by_test_id("frames").text_content()) - frames0) / (
                 time.monotonic() - wall0)
             link = page.get_by_test_id("link").text_content()
@@ -87,21 +91,24 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
         pair.stop()
     assert fly.returncode == 0, fly_out[-800:]
     assert view_code == 0, view.output[-5:]
+    status_out, status_err = status.communicate(timeout=20) if status is not None else ("", "")
     norths = [n for _, n in samples]
     assert max(norths) > 3.5, norths                  # the rectangle's north side is at 4 m
     assert abs(norths[-1]) < 1.0, norths              # and it came back to land at home
     # mq-gcs status, another peer on the same port at the same time, saw the same vehicle there
-    assert status is not None and status.returncode == 0, (status.stdout, status.stderr) if status else None
-    match = re.search(r"position N (-?[\d.]+)", status.stdout)
-    assert match, status.stdout
-    assert abs(float(match.group(1)) - north_after) < 1.0, (status.stdout, north_after)
+    assert status is not None and status.returncode == 0, (status_out, status_err)
+    match = re.search(r"sim t=([\d.]+) s\n.*position N (-?[\d.]+)", status_out)
+    assert match, status_out
+    status_t, status_north = float(match.group(1)), float(match.group(2))
+    page_north = _at(samples, status_t)
+    assert abs(status_north - page_north) < 0.3, (status_out, samples)
     assert frame_rate_hz >= 10.0, frame_rate_hz
     assert link == "link ok", link
     assert acks[0] == "fault_inject: ACCEPTED: motor 3 loss 0.3", acks
     assert acks[1] == "fault_clear: ACCEPTED: motor 3 healthy", acks
     assert acks[2].startswith("land: "), acks           # on the ground: ACCEPTED or refused, with the reason
     print(f"view e2e: page at {frame_rate_hz:.1f} frames/s, pos-north max {max(norths):.2f} m, "
-          f"status N {match.group(1)} vs page {north_after:.2f}", file=sys.stderr)
+          f"status N {status_north} at {status_t} s vs page {page_north:.2f}", file=sys.stderr)
 
 
 SHORT_SCENARIO = """
