@@ -39,17 +39,17 @@ def view():
 
 
 @pytest.fixture(scope="module")
-def browser():
+def chromium():
     """One Playwright (its sync API allows one at a time in a thread) and one chromium for the module."""
     with sync_api.sync_playwright() as pw:
-        chromium = launch_chromium(pw)
-        yield chromium
-        chromium.close()
+        browser = launch_chromium(pw)
+        yield browser
+        browser.close()
 
 
 @pytest.fixture(scope="module")
-def page(browser, view):
-    pg = browser.new_page(viewport=VIEWPORT)
+def page(chromium, view):
+    pg = chromium.new_page(viewport=VIEWPORT)
     errors: list[str] = []
     pg.on("pageerror", lambda exc: errors.append(str(exc)))
     pg.add_init_script(WATCH_FAULT5)
@@ -142,7 +142,7 @@ def test_requests_without_the_token_are_refused(view):
         assert ok.status == 200
 
 
-def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age(browser):
+def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age(chromium):
     import socket
 
     from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
@@ -151,7 +151,7 @@ def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age(browser):
     port = free_udp_port()
     live = ViewProcess("--connect", f"udpin:127.0.0.1:{port}")
     try:
-        pg = browser.new_page()
+        pg = chromium.new_page()
         pg.goto(live.url)
         pg.get_by_test_id("link").filter(has_text="no link yet").wait_for(timeout=10_000)
         packer = mavlink.MAVLink(None, srcSystem=SYSTEM_ID, srcComponent=AUTOPILOT_COMPONENT)
@@ -164,3 +164,24 @@ def test_a_vehicle_that_goes_silent_shows_no_link_and_its_age(browser):
         pg.close()
     finally:
         assert live.stop() == 0, live.output[-5:]
+
+
+def test_a_restarted_sim_in_the_log_shows_as_a_new_flight(chromium, tmp_path):
+    from ground.tlog import TlogReader, TlogWriter
+
+    records = list(TlogReader(TLOG))
+    two = tmp_path / "two_flights.tlog"
+    with TlogWriter(two) as out:                       # 10 s of a first flight, then the sim starts again
+        for stamp, msg in records[:3000] + records:
+            out.write(msg.get_msgbuf(), stamp)
+    replay = ViewProcess("--replay", str(two), "--speed", "20")
+    try:
+        pg = chromium.new_page()
+        pg.goto(replay.url)
+        pg.get_by_test_id("flight").filter(has_text="2").wait_for(timeout=20_000)
+        log = pg.get_by_test_id("statustext")
+        log.get_by_text("Taking off").wait_for(timeout=10_000)
+        assert log.get_by_text("Taking off").count() == 1     # the first flight's log was cleared
+        pg.close()
+    finally:
+        assert replay.stop() == 0, replay.output[-5:]

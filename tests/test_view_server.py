@@ -223,3 +223,26 @@ def test_a_ground_stations_new_upload_replaces_the_mission_shown():
     for msg in (_count(1, 255), _item(0, 5.0, 255)):
         b.feed(msg)
     assert b.frame(None, None)["mission"] == [[5.0, 0.0]]
+
+
+def _text(text: str):
+    msg = mavlink.MAVLink_statustext_message(mavlink.MAV_SEVERITY_INFO, text.encode())
+    msg.pack(mavlink.MAVLink(None, srcSystem=SYSTEM_ID, srcComponent=AUTOPILOT_COMPONENT))
+    return msg
+
+
+def test_the_server_sends_a_new_flights_texts_and_starts_its_history_anew():
+    from ground.view.sources import Source
+    source = Source()
+    server = ViewServer(source, TOKEN)
+    for msg in (_position(5_000, 1.0), _text("one"), _text("two"), _text("three")):
+        source.push(msg)
+    assert [t[3] for t in server.next_frame()["texts"]] == ["one", "two", "three"]
+    assert server.next_frame()["texts"] == []
+    source.push(_position(500, 0.0))                  # the sim restarted
+    first = server.next_frame()
+    source.push(_text("again"))
+    second = server.next_frame()
+    assert (first["flight"], first["texts"], second["flight"]) == (2, [], 2)
+    assert [t[3] for t in second["texts"]] == ["again"] and [t[3] for t in server.texts] == ["again"]
+    assert [row[0] for row in server.history] == [0.5]

@@ -21,7 +21,7 @@ import json
 import secrets
 from importlib import resources
 
-from aiohttp import WSMsgType, web
+from aiohttp import WSCloseCode, WSMsgType, web
 
 from ground.view.frames import FRAME_VERSION
 from ground.view.sources import Source
@@ -70,7 +70,7 @@ class ViewServer:
         app.router.add_get("/static/{name}", self._static)
         app.router.add_get("/ws", self._ws)
         app.on_startup.append(self._on_startup)
-        app.on_cleanup.append(self._on_cleanup)
+        app.on_shutdown.append(self._on_shutdown)
         return app
 
     def _host_ok(self, host: str | None) -> bool:
@@ -156,6 +156,7 @@ class ViewServer:
         frame = self.source.frame(self._last_text_id)
         if frame["flight"] != self._flight:
             self._flight = frame["flight"]
+            self._last_text_id = 0              # a new flight numbers its texts from 1
             self.history.clear()
             self.texts = []
             self._next_history_t = None
@@ -186,8 +187,9 @@ class ViewServer:
     async def _on_startup(self, app) -> None:
         self._pump = asyncio.create_task(self._run_pump())
 
-    async def _on_cleanup(self, app) -> None:
+    async def _on_shutdown(self, app) -> None:
+        """Before aiohttp waits for open requests: stop the pump and close every page's WebSocket."""
         if self._pump is not None:
             self._pump.cancel()
         for ws in list(self.clients):
-            await ws.close()
+            await ws.close(code=WSCloseCode.GOING_AWAY, message=b"mq-view is stopping")

@@ -124,6 +124,10 @@ function draw() {
   ], i, 3, name));
 }
 
+// A long flight is drawn from at most ~DRAW_POINTS of its rows (the page redraws at the frame rate).
+const DRAW_POINTS = 4000;
+const drawStep = () => Math.max(1, Math.floor(rows.length / DRAW_POINTS));
+
 function drawPath() {
   const c = document.getElementById("path"), g = c.getContext("2d");
   g.clearRect(0, 0, c.width, c.height);
@@ -140,8 +144,8 @@ function drawPath() {
   const line = (k, color, width) => {
     g.strokeStyle = color; g.lineWidth = width; g.beginPath();
     let pen = false;
-    for (const r of rows) {
-      const p = r[k];
+    for (let i = 0; i < rows.length; i += drawStep()) {
+      const p = rows[i][k];
       if (!p) { pen = false; continue; }
       if (pen) g.lineTo(X(p[1]), Y(p[0])); else { g.moveTo(X(p[1]), Y(p[0])); pen = true; }
     }
@@ -200,8 +204,8 @@ function drawSeries(c, series, index, of, label) {
   for (const s of series) {
     g.strokeStyle = s.color; g.lineWidth = 1.5; g.beginPath();
     let pen = false;
-    for (const r of rows) {
-      const v = s.get(r);
+    for (let i = 0; i < rows.length; i += drawStep()) {
+      const r = rows[i], v = s.get(r);
       if (v === null) { pen = false; continue; }
       if (pen) g.lineTo(X(r[0]), Y(v)); else { g.moveTo(X(r[0]), Y(v)); pen = true; }
     }
