@@ -15,11 +15,16 @@ ROOT = Path(__file__).resolve().parents[1]
 SETUPTOOLS = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
 
 
+def _data_dirs(folder: Path, package: str) -> set[str]:
+    return {f"{package}.{d.name}" for d in folder.iterdir() if d.is_dir() and d.name != "__pycache__"}
+
+
 def test_the_explicit_package_list_is_the_tree():
+    """Code packages (an __init__.py) and the data folders setuptools must be told about."""
     found = {str(p.parent.relative_to(ROOT)).replace("/", ".")
              for top in ("autopilot", "sim", "ground", "mqshared") for p in (ROOT / top).rglob("__init__.py")}
-    listed = set(SETUPTOOLS["packages"]) - {"mq_configs"}
-    assert listed == found
+    found |= {"mq_configs"} | _data_dirs(ROOT / "configs", "mq_configs") | {"ground.view.static"}
+    assert set(SETUPTOOLS["packages"]) == found
 
 
 def test_every_file_under_configs_is_package_data():
