@@ -19,7 +19,8 @@ from pathlib import Path
 import numpy as np
 
 from autopilot.allocation import Allocator
-from autopilot.control import CONTROLLERS, make_controller
+from autopilot.control import make_controller
+from mqshared.names import CONTROLLERS
 from autopilot.topics import Reference, StateEstimate
 from mqshared.airframe import load_airframe
 from mqshared.rotations import quat_from_euler

@@ -24,7 +24,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
 import closed_loop as cl  # noqa: E402  (tests/ is not a package)
-from autopilot.control import CONTROLLERS, load_gains  # noqa: E402
+from autopilot.control import load_gains  # noqa: E402
+from mqshared.names import CONTROLLERS  # noqa: E402
 
 PAPER_TABLE3 = {  # Task 1, faulty (DESIGN 6)
     "AT2FBC (paper)": (1.4676, 1.6185, 0.1092, 0.1936, 0.1974, 0.0259),

@@ -11,7 +11,7 @@ mission autostart at 3 s sim time (the runner's start_at_s), faults at 3 + 15 s.
 IAE over the 30 s from the mission start, as ground/report.py defines it: x, y, z
 = the sim's true position (NED from the true start) minus the vehicle's reference,
 phi and theta against zero (Eq. 27), psi = truth minus reference yaw, wrapped;
-trapezoid on the 4 ms HIL grid (the report samples the tlog instead, so the two
+mqshared/metrics.py on the 4 ms HIL grid (the report samples the tlog instead, so the two
 differ in the third digit). Also the mean yaw error over the last 5 s
 (``psi_off``: the offset the faults leave) and the mission item in progress at its end.
 
@@ -37,6 +37,8 @@ from autopilot.vehicle import Vehicle
 from ground.missions_format import load_mission
 from mqshared.airframe import load_airframe
 from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.metrics import iae_per_axis
+from mqshared.names import AXES, TASK1_FAULTS
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
 from sim.config import load_sim_config
 from sim.faults import FaultEvent, FaultSchedule, PlantChange
@@ -46,8 +48,6 @@ ROOT = Path(__file__).resolve().parents[1]
 MISSION = ROOT / "configs" / "missions" / "task1_rectangle.yaml"
 START_S = 3.0                       # ground/scenario.py start_at_s default
 DURATION_S = 30.0
-AXES = ("x", "y", "z", "phi", "theta", "psi")
-TASK1_FAULTS = ((15.0, 1, 0.95), (15.0, 2, 0.95), (15.0, 5, 0.5))     # DESIGN 6
 TASK3_CHANGES = ((10.0, 1.2, 1.2), (20.0, 1.0, 1.0))                   # task3_rigid_truth.yaml
 
 
@@ -123,8 +123,7 @@ def fly(job: Job) -> Result:
         sim.advance(sim.command_from_controls(controls[:6], bool(mode & armed_bit)))
     a = np.array(rows)
     t = a[:, 0]
-    iae = {ax: float(np.trapezoid(np.abs(a[:, i + 1]), t)) for i, ax in enumerate(AXES)}
-    max_abs = {ax: float(np.max(np.abs(a[:, i + 1]))) for i, ax in enumerate(AXES)}
+    iae, max_abs = iae_per_axis(t, a[:, 1:])
     last = t >= t[-1] - 5.0
     out = vehicle._out
     return Result(job.seed, iae, max_abs, float(np.mean(a[last, 6])), sim.plant.crashed,

@@ -23,6 +23,7 @@ from ground.telemetry import Tracker
 from ground.tlog import TlogWriter
 from mqshared.geo import GeoOrigin
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.names import motor_loss_param
 
 _PREPARE = {}
 
@@ -55,7 +56,7 @@ def with_connection(args) -> int:
 def _request_losses(conn: Connection) -> None:
     for m in failure.MOTORS:
         conn.send(mavlink.MAVLink_param_request_read_message(SYSTEM_ID, SIM_COMPONENT,
-                                                             f"SIM_MOT{m}_LOSS".encode(), -1))
+                                                             motor_loss_param(m).encode(), -1))
 
 
 def status(args, conn: Connection) -> int:

@@ -19,6 +19,7 @@ import math
 from ground import action, param
 from ground.connection import Connection
 from mqshared.mavlink_ids import SIM_COMPONENT, mavlink
+from mqshared.names import motor_loss_param, motor_loss_time_param, motor_timed_loss_param
 
 MOTORS = range(1, 7)
 NO_SCHEDULE_S = -1.0
@@ -50,7 +51,7 @@ def motor_off(conn: Connection, motor: int) -> None:
 
 def set_loss(conn: Connection, motor: int, beta: float) -> None:
     """Partial loss of ``motor`` now."""
-    param.set_param(conn, f"SIM_MOT{check_motor(motor)}_LOSS", check_beta(beta), SIM_COMPONENT, _REAL32)
+    param.set_param(conn, motor_loss_param(check_motor(motor)), check_beta(beta), SIM_COMPONENT, _REAL32)
 
 
 def schedule(conn: Connection, motor: int, beta: float, at_s: float) -> None:
@@ -59,8 +60,8 @@ def schedule(conn: Connection, motor: int, beta: float, at_s: float) -> None:
     check_beta(beta)
     if not (math.isfinite(at_s) and at_s >= 0.0):
         raise ValueError(f"fault time {at_s!r}: expected sim seconds >= 0")
-    param.set_param(conn, f"SIM_MOT{motor}_TLOSS", beta, SIM_COMPONENT, _REAL32)
-    param.set_param(conn, f"SIM_MOT{motor}_AT_S", at_s, SIM_COMPONENT, _REAL32)
+    param.set_param(conn, motor_timed_loss_param(motor), beta, SIM_COMPONENT, _REAL32)
+    param.set_param(conn, motor_loss_time_param(motor), at_s, SIM_COMPONENT, _REAL32)
 
 
 def clear(conn: Connection, motor: int | None = None) -> None:
@@ -68,9 +69,9 @@ def clear(conn: Connection, motor: int | None = None) -> None:
     targets = MOTORS if motor is None else (check_motor(motor),)
     _inject(conn, mavlink.FAILURE_TYPE_OK, 0 if motor is None else motor)
     for m in targets:
-        param.set_param(conn, f"SIM_MOT{m}_AT_S", NO_SCHEDULE_S, SIM_COMPONENT, _REAL32)
+        param.set_param(conn, motor_loss_time_param(m), NO_SCHEDULE_S, SIM_COMPONENT, _REAL32)
 
 
 def losses(conn: Connection) -> dict[int, float]:
     """The sim's beta per motor now (SIM_MOTn_LOSS)."""
-    return {m: param.get_param(conn, f"SIM_MOT{m}_LOSS", SIM_COMPONENT).value for m in MOTORS}
+    return {m: param.get_param(conn, motor_loss_param(m), SIM_COMPONENT).value for m in MOTORS}

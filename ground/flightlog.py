@@ -27,7 +27,6 @@ Must not: read files or sockets (ground/tlog.py reads), or print.
 from __future__ import annotations
 
 import math
-import re
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -37,10 +36,11 @@ from ground.statustext import TextAssembler
 from mqshared.geo import GeoOrigin
 from mqshared.hil_codec import FrameHeader
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.names import MOTOR_LOSS_PARAM
 from mqshared.param_protocol import decode_param_id
 from mqshared.rotations import euler_from_quat
 
-_LOSS_PARAM = re.compile(r"^SIM_MOT([1-6])_LOSS$")
+_LOSS_PARAM = MOTOR_LOSS_PARAM
 _STARTERS = {mavlink.MAV_CMD_MISSION_START, mavlink.MAV_CMD_DO_SET_MODE,
              mavlink.MAV_CMD_COMPONENT_ARM_DISARM, mavlink.MAV_CMD_DO_SET_STANDARD_MODE}
 

@@ -14,8 +14,9 @@ trajectory between its samples; the yaw reference is unwrapped first). The
 window is clipped to where both truth and reference exist, and its ends are
 interpolated, so it need not align with samples.
 
-Integration: the exact integral of |e| for e linear between samples, i.e. the
-trapezoid rule on |e| with every interval that changes sign split at its zero.
+Integration: mqshared/metrics.py (the one IAE definition): the exact integral
+of |e| for e linear between samples, i.e. the trapezoid rule on |e| with every
+interval that changes sign split at its zero.
 Units: m s for x, y, z and rad s for the angles. Resolution: the truth carries
 lat/lon in degE7 (about 1.1 cm north, 0.9 cm east here) and alt in mm.
 
@@ -30,14 +31,8 @@ import numpy as np
 
 from ground.flightlog import FlightLog, extract
 from ground.tlog import read_tlog
-
-AXES = ("x", "y", "z", "phi", "theta", "psi")
-UNITS = {"x": "m s", "y": "m s", "z": "m s", "phi": "rad s", "theta": "rad s", "psi": "rad s"}
-
-
-def _wrap(a: np.ndarray) -> np.ndarray:
-    return (a + np.pi) % (2.0 * np.pi) - np.pi
-
+from mqshared.metrics import iae_per_axis, wrap_angle
+from mqshared.names import AXES, UNITS
 
 def tracking_errors(log: FlightLog) -> tuple[np.ndarray, np.ndarray]:
     """(t_s, errors) at the truth samples inside the reference's span; errors is N x 6 (AXES)."""
@@ -52,25 +47,8 @@ def tracking_errors(log: FlightLog) -> tuple[np.ndarray, np.ndarray]:
         err[:, k] = log.truth_p_W_m[inside, k] - np.interp(t, log.ref_t_s, log.ref_p_W_m[:, k])
     err[:, 3:5] = log.truth_euler_rad[inside, 0:2]
     yaw_ref = np.interp(t, log.ref_t_s, np.unwrap(log.ref_yaw_rad))
-    err[:, 5] = _wrap(log.truth_euler_rad[inside, 2] - yaw_ref)
+    err[:, 5] = wrap_angle(log.truth_euler_rad[inside, 2] - yaw_ref)
     return t, err
-
-
-def integrate_abs(t: np.ndarray, e: np.ndarray, t0: float, t1: float) -> tuple[float, float]:
-    """(integral of |e| over [t0, t1], max |e| there) for e linear between samples."""
-    if t1 <= t0 or len(t) == 0:
-        return 0.0, 0.0
-    inner = (t > t0) & (t < t1)
-    tt = np.concatenate(([t0], t[inner], [t1]))
-    ee = np.concatenate(([np.interp(t0, t, e)], e[inner], [np.interp(t1, t, e)]))
-    h = np.diff(tt)
-    a, b = ee[:-1], ee[1:]
-    same = a * b >= 0.0
-    area_same = 0.5 * h * (np.abs(a) + np.abs(b))
-    # Sign change: two triangles meeting at the zero crossing.
-    denom = np.where(same, 1.0, np.abs(a) + np.abs(b))
-    area_cross = 0.5 * h * (a * a + b * b) / denom
-    return float(np.sum(np.where(same, area_same, area_cross))), float(np.max(np.abs(ee)))
 
 
 def iae_from_log(log: FlightLog, t0_s: float | None = None, duration_s: float | None = None) -> dict:
@@ -87,9 +65,7 @@ def iae_from_log(log: FlightLog, t0_s: float | None = None, duration_s: float | 
     if stop <= start:
         raise ValueError(f"the window [{t0_s:g}, {t_end:g}] s holds no data (truth and reference "
                          f"overlap over [{t[0]:g}, {t[-1]:g}] s)")
-    iae, peak = {}, {}
-    for k, axis in enumerate(AXES):
-        iae[axis], peak[axis] = integrate_abs(t, err[:, k], start, stop)
+    iae, peak = iae_per_axis(t, err, start, stop)
     inside = (t >= start) & (t <= stop)
     return {
         "iae": iae,

@@ -16,10 +16,8 @@ from pathlib import Path
 from typing import Any, Literal
 
 from ground.missions_format import MissionItem, MissionPlan, items_from_plan, load_mission
-from ground.report import AXES
+from mqshared.names import AXES, CONTROLLERS
 from mqshared.strict_yaml import ConfigError, build, load_file
-
-CONTROLLERS = ("at2fbc", "gfdtsmc", "ibsmc", "bc", "pid")
 
 
 @dataclass(frozen=True)

@@ -18,8 +18,8 @@ from pathlib import Path
 
 from ground.errors import GroundError
 from ground.interrupts import signals_interrupt
-from ground.report import AXES, UNITS
-from ground.scenario import CONTROLLERS, load_scenario
+from mqshared.names import AXES, CONTROLLERS, UNITS
+from ground.scenario import load_scenario
 from ground.scenario_run import RunOptions, run_scenario
 from mqshared.strict_yaml import ConfigError
 

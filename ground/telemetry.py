@@ -16,15 +16,15 @@ Must not: send anything or print (the CLI prints the strings).
 from __future__ import annotations
 
 import math
-import re
 
 from ground import modes
 from ground.statustext import TextAssembler
 from mqshared.geo import GeoOrigin
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.names import MOTOR_LOSS_PARAM
 from mqshared.param_protocol import decode_param_id
 
-_LOSS = re.compile(r"^SIM_MOT([1-6])_LOSS$")
+_LOSS = MOTOR_LOSS_PARAM
 _LANDED = {
     mavlink.MAV_LANDED_STATE_ON_GROUND: "on ground", mavlink.MAV_LANDED_STATE_IN_AIR: "in air",
     mavlink.MAV_LANDED_STATE_TAKEOFF: "taking off", mavlink.MAV_LANDED_STATE_LANDING: "landing",

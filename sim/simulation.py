@@ -22,6 +22,8 @@ Must not: import pymavlink, sockets or clocks, or print.
 from __future__ import annotations
 
 from mqshared.airframe import N_ROTORS
+from mqshared.names import (MOTOR_LOSS_PARAM, motor_loss_param, motor_loss_time_param,
+                            motor_timed_loss_param)
 from mqshared.params import ParamSpec, ParamStore
 from sim.faults import FaultSchedule, Timeline, to_usec
 from sim.physics.plant import Plant
@@ -30,19 +32,15 @@ from sim.sensors import SensorSuite
 AT_S_MAX = 1.0e6
 
 
-def loss_param(motor: int) -> str:
-    return f"SIM_MOT{motor}_LOSS"
-
-
 def sim_param_specs() -> list[ParamSpec]:
     specs = []
     for n in range(1, N_ROTORS + 1):
         specs += [
-            ParamSpec(loss_param(n), 0.0, 0.0, 1.0, "",
+            ParamSpec(motor_loss_param(n), 0.0, 0.0, 1.0, "",
                       f"Motor {n} loss of effectiveness beta (0 healthy, 1 total loss), now"),
-            ParamSpec(f"SIM_MOT{n}_TLOSS", 0.0, 0.0, 1.0, "",
+            ParamSpec(motor_timed_loss_param(n), 0.0, 0.0, 1.0, "",
                       f"Motor {n} beta to apply at SIM_MOT{n}_AT_S"),
-            ParamSpec(f"SIM_MOT{n}_AT_S", -1.0, -1.0, AT_S_MAX, "s",
+            ParamSpec(motor_loss_time_param(n), -1.0, -1.0, AT_S_MAX, "s",
                       f"Sim time to apply SIM_MOT{n}_TLOSS (negative = none)"),
         ]
     return specs
@@ -115,29 +113,29 @@ class Simulation:
         now = self.time_usec
         for _, kind, event in self._timeline.pop_due(now):
             if kind == "fault":
-                self.params.set(loss_param(event.motor), event.loss)
+                self.params.set(motor_loss_param(event.motor), event.loss)
             else:
                 self.plant.set_mass_inertia_scale(event.mass_scale, event.inertia_scale)
                 self.notices.append(("notice", f"sim: t={now * 1e-6:.3f} s mass x{event.mass_scale:g} "
                                                f"inertia x{event.inertia_scale:g}"))
         for n in range(1, N_ROTORS + 1):
-            at_s = self.params.get(f"SIM_MOT{n}_AT_S")
+            at_s = self.params.get(motor_loss_time_param(n))
             if at_s >= 0.0 and to_usec(at_s) <= now:
-                self.params.set(f"SIM_MOT{n}_AT_S", -1.0)
-                self.params.set(loss_param(n), self.params.get(f"SIM_MOT{n}_TLOSS"))
+                self.params.set(motor_loss_time_param(n), -1.0)
+                self.params.set(motor_loss_param(n), self.params.get(motor_timed_loss_param(n)))
         self._next_due = self._compute_next_due()
 
     def _compute_next_due(self) -> float:
         due = self._timeline.next_usec
         for n in range(1, N_ROTORS + 1):
-            at_s = self.params.get(f"SIM_MOT{n}_AT_S")
+            at_s = self.params.get(motor_loss_time_param(n))
             if at_s >= 0.0:
                 due = min(due, to_usec(at_s))
         return due
 
     def _on_param(self, name: str, value: float) -> None:
-        if name.endswith("_LOSS") and not name.endswith("_TLOSS"):
-            motor = int(name[len("SIM_MOT")])
+        if (match := MOTOR_LOSS_PARAM.match(name)):
+            motor = int(match.group(1))
             if self.plant.losses()[motor - 1] != value:
                 self.plant.set_loss(motor, value)
                 self.notices.append(("notice", f"sim: t={self.time_usec * 1e-6:.3f} s motor {motor} "

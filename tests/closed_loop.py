@@ -23,14 +23,14 @@ from autopilot.allocation import Allocator, AllocatorConfig
 from autopilot.control import make_controller
 from autopilot.topics import Reference, StateEstimate, Wrench
 from mqshared.airframe import load_airframe
+from mqshared.metrics import integrate_abs, wrap_angle
+from mqshared.names import AXES, TASK1_FAULTS  # noqa: F401  (bench/ and tests take them from here too)
 from mqshared.rotations import euler_from_quat, euler_rates_from_body_rates
 from sim.physics.plant import make_plant
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANT_AIRFRAME = ROOT / "configs" / "airframes" / "modified_quadrotor.yaml"
 NOMINAL_AIRFRAME = ROOT / "configs" / "autopilot" / "nominal_airframe.yaml"
-TASK1_FAULTS = ((15.0, 1, 0.95), (15.0, 2, 0.95), (15.0, 5, 0.5))
-AXES = ("x", "y", "z", "phi", "theta", "psi")
 
 
 def _ramp(t: float, t0: float, t1: float, a: float, b: float):
@@ -86,13 +86,12 @@ class Flight:
         if i < 3:
             return self.p[:, i] - self.ref_p[:, i]
         if axis == "psi":
-            return np.angle(np.exp(1j * (self.euler[:, 2] - self.ref_yaw)))
+            return wrap_angle(self.euler[:, 2] - self.ref_yaw)
         return self.euler[:, i - 3]
 
     def iae(self, t0: float = 0.0, t1: float = math.inf) -> dict[str, float]:
-        """Integral of |error| over [t0, t1] per axis (trapezoid on the control grid)."""
-        sel = (self.t >= t0) & (self.t <= t1)
-        return {a: float(np.trapezoid(np.abs(self.error(a)[sel]), self.t[sel])) for a in AXES}
+        """Integral of |error| over [t0, t1] per axis (mqshared/metrics.py, on the control grid)."""
+        return {a: integrate_abs(self.t, self.error(a), t0, t1)[0] for a in AXES}
 
     def max_abs_error(self, axis: str, t0: float = 0.0, t1: float = math.inf) -> float:
         sel = (self.t >= t0) & (self.t <= t1)

@@ -12,7 +12,7 @@ PURE = (
     "autopilot/navigation", "autopilot/mission", "autopilot/topics.py", "autopilot/commander.py",
     "autopilot/commander_types.py", "autopilot/tuning.py", "mqshared/px4_modes.py",
     "mqshared/strict_yaml.py", "mqshared/params.py", "mqshared/airframe.py", "mqshared/mission_item.py",
-    "mqshared/rotations.py", "mqshared/geo.py", "sim/simulation.py", "sim/config.py",
+    "mqshared/rotations.py", "mqshared/geo.py", "mqshared/names.py", "mqshared/metrics.py", "sim/simulation.py", "sim/config.py",
 )
 IMPURE_MODULES = {"pymavlink", "socket", "time", "threading", "asyncio", "select", "subprocess"}
 

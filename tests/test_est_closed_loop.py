@@ -29,6 +29,7 @@ from autopilot.control import make_controller
 from autopilot.estimation import load_estimator_config, make_estimator
 from autopilot.topics import GpsSample, GroundTruth, Reference, SensorSample
 from mqshared.airframe import load_airframe
+from mqshared.metrics import integrate_abs
 from sim.config import load_sim_config
 from sim.physics.plant import make_plant
 from sim.sensors import SensorSuite
@@ -86,7 +87,7 @@ def fly_task1(estimator: str, seed: int = 1):
             plant.step(cmd)
         assert not plant.crashed, plant.crash_reason
     a = np.array(rows)
-    iae = {ax: float(np.trapezoid(np.abs(a[:, i]), a[:, 0]))
+    iae = {ax: integrate_abs(a[:, 0], a[:, i], a[0, 0], a[-1, 0])[0]
            for ax, i in (("x", 1), ("y", 2), ("z", 3), ("psi", 7), ("phi", 8), ("theta", 9),
                          ("x_est_frame", 10), ("y_est_frame", 11), ("z_est_frame", 12))}
     est_rms = np.sqrt(np.mean(a[:, 4:7] ** 2, axis=0))

@@ -6,7 +6,8 @@ import pytest
 
 from ground import modes
 from ground.flightlog import REPORT_MESSAGES, extract
-from ground.report import compute_iae, integrate_abs, markdown_table
+from ground.report import compute_iae, markdown_table
+from mqshared.metrics import integrate_abs
 from ground.tlog import TlogReader, TlogWriter, read_tlog
 from mqshared.geo import GeoOrigin
 from mqshared.hil_codec import FrameHeader

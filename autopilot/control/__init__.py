@@ -27,6 +27,7 @@ from pathlib import Path
 from typing import Protocol
 
 from mqshared.airframe import Airframe
+from mqshared.names import CONTROLLERS
 from mqshared.strict_yaml import load_file
 from autopilot.control.at2fbc import AT2FBC, AT2FBCGains
 from autopilot.control.backstepping import BCGains, Backstepping
@@ -36,7 +37,6 @@ from autopilot.control.ibsmc import IBSMC, IBSMCGains
 from autopilot.control.pid import PIDGains, CascadedPID
 from autopilot.topics import Reference, StateEstimate, Wrench
 
-CONTROLLERS = ("at2fbc", "bc", "ibsmc", "gfdtsmc", "pid")
 _KINDS = {
     "at2fbc": (AT2FBC, AT2FBCGains),
     "bc": (Backstepping, BCGains),

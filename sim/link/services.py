@@ -26,8 +26,9 @@ import math
 from mqshared.airframe import N_ROTORS
 from mqshared.mavlink_ids import mavlink
 from mqshared.param_protocol import ParamService
+from mqshared.names import motor_loss_param
 from mqshared.statustext import StatusText
-from sim.simulation import Simulation, loss_param
+from sim.simulation import Simulation
 
 _SEVERITY = {"notice": mavlink.MAV_SEVERITY_NOTICE, "warning": mavlink.MAV_SEVERITY_WARNING,
              "critical": mavlink.MAV_SEVERITY_CRITICAL}
@@ -114,7 +115,7 @@ class SimServices:
                     f"sim: inject failure: {mavlink.enums['FAILURE_TYPE'][ftype].name} not simulated")
         motors = range(1, N_ROTORS + 1) if instance_value == 0 else (int(instance_value),)
         for motor in motors:
-            self.sim.params.set(loss_param(motor), _LOSS_OF_TYPE[ftype])
+            self.sim.params.set(motor_loss_param(motor), _LOSS_OF_TYPE[ftype])
         return mavlink.MAV_RESULT_ACCEPTED, None
 
     def _ack(self, msg, result: int, reason: str | None) -> list:

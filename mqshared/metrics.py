@@ -1,0 +1,53 @@
+"""Tracking metrics: one definition of IAE and max error for every runner and report.
+
+Owns: the integral of |e| over a window for e linear between samples (the exact
+integral: the trapezoid rule on |e| with every interval that changes sign split
+at its zero), the peak |e| in that window, and angle wrapping to [-pi, pi).
+Units are the caller's (m -> m s, rad -> rad s); times in seconds.
+Must not: read files, print, or know where the samples came from.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mqshared.names import AXES
+
+
+def wrap_angle(a: np.ndarray) -> np.ndarray:
+    """Angles (rad) wrapped to [-pi, pi)."""
+    return (a + np.pi) % (2.0 * np.pi) - np.pi
+
+
+def integrate_abs(t: np.ndarray, e: np.ndarray, t0: float, t1: float) -> tuple[float, float]:
+    """(integral of |e| over [t0, t1], max |e| there) for e linear between samples.
+
+    The window is clipped to the samples' span; its ends are interpolated."""
+    t = np.asarray(t, dtype=float)
+    e = np.asarray(e, dtype=float)
+    if len(t) == 0:
+        return 0.0, 0.0
+    t0, t1 = max(t0, float(t[0])), min(t1, float(t[-1]))
+    if t1 <= t0:
+        return 0.0, 0.0
+    inner = (t > t0) & (t < t1)
+    tt = np.concatenate(([t0], t[inner], [t1]))
+    ee = np.concatenate(([np.interp(t0, t, e)], e[inner], [np.interp(t1, t, e)]))
+    h = np.diff(tt)
+    a, b = ee[:-1], ee[1:]
+    same = a * b >= 0.0
+    area_same = 0.5 * h * (np.abs(a) + np.abs(b))
+    # Sign change: two triangles meeting at the zero crossing.
+    denom = np.where(same, 1.0, np.abs(a) + np.abs(b))
+    area_cross = 0.5 * h * (a * a + b * b) / denom
+    return float(np.sum(np.where(same, area_same, area_cross))), float(np.max(np.abs(ee)))
+
+
+def iae_per_axis(t: np.ndarray, errors: np.ndarray, t0: float = -math.inf,
+                 t1: float = math.inf) -> tuple[dict, dict]:
+    """({axis: IAE}, {axis: max |e|}) over [t0, t1] for ``errors`` N x 6 in AXES order."""
+    iae, peak = {}, {}
+    for k, axis in enumerate(AXES):
+        iae[axis], peak[axis] = integrate_abs(t, errors[:, k], t0, t1)
+    return iae, peak
