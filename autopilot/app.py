@@ -56,6 +56,65 @@ class LinkError(RuntimeError):
     """A socket of the vehicle could not be opened (one line: which, and why)."""
 
 
+class GroundPort:
+    """The vehicle's ground link: its socket, its peers, telemetry held to fill datagrams.
+
+    Shared by this program and the in-process harness (mqharness/), so ground tools
+    see the same link whichever transport carries the HIL messages."""
+
+    def __init__(self, gcs: tuple[str, int], gcs_listen: tuple[str, int]):
+        try:
+            self.link = UdpLink(bind=gcs_listen, peer=None)
+        except OSError as exc:
+            raise LinkError(f"cannot listen on {gcs_listen[0]}:{gcs_listen[1]}: {exc.strerror or exc}") from None
+        self.default = gcs
+        self.peers: dict[tuple[str, int], float] = {}
+        self.pending: list[bytes] = []
+        self._pending_bytes = 0
+        self.due = 0.0                 # wall time by which the pending frames go out
+
+    def queue(self, frames: list[bytes], now: float, hold: bool = True) -> None:
+        """Queue ``frames``; they wait (GCS_HOLD_S) only when ``hold``, and frames held
+        before them go first, so the ground sees them in order."""
+        if frames:
+            if not self.pending:
+                self.due = now + GCS_HOLD_S
+            self.pending += frames
+            self._pending_bytes += sum(map(len, frames))
+            if not hold:
+                self.send(now)
+        self.send_when_due(now)
+
+    def send_when_due(self, now: float) -> None:
+        if self.pending and (self._pending_bytes >= GCS_FILL or now >= self.due):
+            self.send(now)
+
+    def send(self, now: float) -> None:
+        peers = [self.default] + [p for p, seen in self.peers.items()
+                                  if now - seen < PEER_TIMEOUT_S and p != self.default]
+        for data in _datagrams(self.pending):
+            for peer in peers:
+                self.link.send_to(data, peer)
+        self.pending, self._pending_bytes = [], 0
+
+    def receive(self, vehicle: Vehicle, now: float) -> list[Outbox]:
+        """The vehicle's answers to every datagram waiting from the ground (senders become peers)."""
+        boxes = []
+        for data, addr in self.link.recv_datagrams(0.0):
+            self.peers[addr] = now
+            boxes.append(vehicle.on_gcs_datagram(data, now))
+        return boxes
+
+    def close(self) -> None:
+        self.link.close()
+
+
+def say(lines) -> None:
+    """The vehicle's one-line notices on standard output."""
+    for line in lines:
+        print(f"autopilot: {line}", flush=True)
+
+
 class AutopilotApp:
     def __init__(self, settings: VehicleSettings, hil: tuple[str, int], gcs: tuple[str, int],
                  gcs_listen: tuple[str, int]):
@@ -65,55 +124,27 @@ class AutopilotApp:
         except OSError as exc:
             raise LinkError(f"cannot open the HIL link to {hil[0]}:{hil[1]}: {exc.strerror or exc}") from None
         try:
-            self.gcs = UdpLink(bind=gcs_listen, peer=None)
-        except OSError as exc:
+            self.ground = GroundPort(gcs, gcs_listen)
+        except LinkError:
             self.hil.close()
-            raise LinkError(f"cannot listen on {gcs_listen[0]}:{gcs_listen[1]}: {exc.strerror or exc}") from None
-        self.gcs_default = gcs
-        self.peers: dict[tuple[str, int], float] = {}
-        self._gcs_pending: list[bytes] = []
-        self._gcs_pending_bytes = 0
-        self._gcs_due = 0.0            # wall time by which the pending frames go out
+            raise
+        self.gcs = self.ground.link
         self.stop_requested = False
 
-    def _say(self, lines) -> None:
-        for line in lines:
-            print(f"autopilot: {line}", flush=True)
-
     def _flush(self, box: Outbox, now: float, hold: bool = True) -> None:
-        """Send ``box``; its ground frames wait (GCS_HOLD_S) only when ``hold``, and
-        frames held before them go first, so the ground sees them in order."""
+        """Send ``box``: HIL frames at once, ground frames through the GroundPort."""
         for data in box.hil:
             self.hil.send_bytes(data)
-        if box.gcs:
-            if not self._gcs_pending:
-                self._gcs_due = now + GCS_HOLD_S
-            self._gcs_pending += box.gcs
-            self._gcs_pending_bytes += sum(map(len, box.gcs))
-            if not hold:
-                self._send_gcs(now)
-        self._send_gcs_when_due(now)
+        self.ground.queue(box.gcs, now, hold)
         if box.log:
-            self._say(box.log)
-
-    def _send_gcs_when_due(self, now: float) -> None:
-        if self._gcs_pending and (self._gcs_pending_bytes >= GCS_FILL or now >= self._gcs_due):
-            self._send_gcs(now)
-
-    def _send_gcs(self, now: float) -> None:
-        peers = [self.gcs_default] + [p for p, seen in self.peers.items()
-                                      if now - seen < PEER_TIMEOUT_S and p != self.gcs_default]
-        for data in _datagrams(self._gcs_pending):
-            for peer in peers:
-                self.gcs.send_to(data, peer)
-        self._gcs_pending, self._gcs_pending_bytes = [], 0
+            say(box.log)
 
     def run(self) -> int:
         vehicle, hil, gcs = self.vehicle, self.hil, self.gcs
         send_answer = hil.send_bytes
-        self._say([f"{vehicle.settings.controller} controller, {vehicle.settings.estimator} estimator; "
-                   f"HIL to {hil.peer[0]}:{hil.peer[1]}, ground tools to {self.gcs_default[0]}:"
-                   f"{self.gcs_default[1]} and on {gcs.local_address[0]}:{gcs.local_address[1]}"])
+        say([f"{vehicle.settings.controller} controller, {vehicle.settings.estimator} estimator; "
+             f"HIL to {hil.peer[0]}:{hil.peer[1]}, ground tools to {self.ground.default[0]}:"
+             f"{self.ground.default[1]} and on {gcs.local_address[0]}:{gcs.local_address[1]}"])
         next_tick = 0.0
         socks = (hil, gcs)
         # Everything built at start-up (the dialect's classes, configs, the controller's
@@ -125,8 +156,8 @@ class AutopilotApp:
             spun = hil.spin_until_readable(SPIN_S)
             if not spun:
                 timeout = _TICK_S
-                if self._gcs_pending:
-                    timeout = min(timeout, max(0.0, self._gcs_due - time.monotonic()))
+                if self.ground.pending:
+                    timeout = min(timeout, max(0.0, self.ground.due - time.monotonic()))
                 ready, _, _ = select.select(socks, (), (), timeout)
             now = time.monotonic()
             if spun or hil in ready:
@@ -135,21 +166,20 @@ class AutopilotApp:
             if spun:         # the ground link is polled after the answer, not before it
                 ready = select.select((gcs,), (), (), 0.0)[0]
             if gcs in ready:
-                for data, addr in gcs.recv_datagrams(0.0):
-                    self.peers[addr] = now
-                    self._flush(vehicle.on_gcs_datagram(data, now), now, hold=False)
+                for box in self.ground.receive(vehicle, now):
+                    self._flush(box, now, hold=False)
             if now >= next_tick:
                 next_tick = now + _TICK_S
                 self._flush(vehicle.on_wall_tick(now), now, hold=False)
-            self._send_gcs_when_due(now)      # a hold may end with no new frames
-        if self._gcs_pending:
-            self._send_gcs(time.monotonic())
-        self._say([f"stopped at sim time {vehicle.sim_time_s:.3f} s"])
+            self.ground.send_when_due(now)      # a hold may end with no new frames
+        if self.ground.pending:
+            self.ground.send(time.monotonic())
+        say([f"stopped at sim time {vehicle.sim_time_s:.3f} s"])
         return 0
 
     def close(self) -> None:
         self.hil.close()
-        self.gcs.close()
+        self.ground.close()
 
 
 def run(settings: VehicleSettings, hil, gcs, gcs_listen) -> int:

@@ -22,7 +22,8 @@ class _Parser(argparse.ArgumentParser):
         raise ValueError(f"{message} (see {self.prog} --help)")
 
 
-def _parser() -> argparse.ArgumentParser:
+def parser() -> argparse.ArgumentParser:
+    """The vehicle's options (also the in-process harness's, mqharness/run.py)."""
     p = _Parser(prog="mq-autopilot", description=(
         "The modified-quadrotor autopilot: flies the sim over the HIL link in lockstep and "
         "serves MAVLink ground tools."))
@@ -42,6 +43,15 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def settings_from_args(args):
+    """VehicleSettings for parsed options (ConfigError / ValueError for bad input)."""
+    from autopilot.settings import load_settings
+
+    return load_settings(args.controller, args.estimator, airframe=args.airframe, gains=args.gains,
+                         flight=args.flight, estimator_config=args.estimator_config,
+                         rate_hz=args.rate, autostart_at_s=args.autostart_at)
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         return _main(argv)
@@ -52,13 +62,10 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     try:
-        args = _parser().parse_args(argv)
+        args = parser().parse_args(argv)
         from autopilot.app import run
-        from autopilot.settings import load_settings
 
-        settings = load_settings(args.controller, args.estimator, airframe=args.airframe, gains=args.gains,
-                                 flight=args.flight, estimator_config=args.estimator_config,
-                                 rate_hz=args.rate, autostart_at_s=args.autostart_at)
+        settings = settings_from_args(args)
         hil, gcs, listen = (parse_endpoint(x) for x in (args.hil, args.gcs, args.gcs_listen))
     except (ConfigError, ValueError) as exc:
         print(f"mq-autopilot: {exc}", file=sys.stderr)

@@ -2,8 +2,8 @@
 
 Flies the Task 1 mission (configs/missions/task1_rectangle.yaml, autostart at 3 s, the
 chosen estimator, AT2FBC) with the sim (sim.app.build_simulation, seed 1) and the
-vehicle (autopilot.vehicle.Vehicle) in ONE process: no sockets, but the same encoded
-HIL datagrams the link carries. Times, with time.perf_counter_ns, the vehicle's whole
+vehicle (autopilot.vehicle.Vehicle) in ONE process through the harness's lockstep
+(mqharness/lockstep.py): no sockets, but the same encoded HIL datagrams the link carries. Times, with time.perf_counter_ns, the vehicle's whole
 handling of one datagram (the autopilot step, telemetry included), the part of it
 before the HIL_ACTUATOR_CONTROLS answer exists (``answer``: what the sim waits for in
 lockstep; telemetry and AT2FBC's adaptive laws come after it) and, inside it, the
@@ -27,12 +27,11 @@ from pathlib import Path
 
 from autopilot.settings import load_settings
 from autopilot.vehicle import Vehicle
+from mqharness.lockstep import LockstepPair
 from ground.missions_format import load_mission
 from mqshared.airframe import load_airframe
-from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
 from sim.config import load_sim_config
-from sim.link.codec import Encoder, split_actuator_controls
 
 ROOT = Path(__file__).resolve().parents[1]
 MISSION = ROOT / "configs" / "missions" / "task1_rectangle.yaml"
@@ -76,7 +75,6 @@ def _timed(vehicle: Vehicle, acc: dict[str, list[int]]) -> None:
 def fly(steps: int, estimator: str) -> dict[str, float]:
     """One flight of ``steps`` HIL periods; median microseconds per step and per part."""
     sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), seed=1)
-    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
     vehicle = Vehicle(load_settings("at2fbc", estimator, autostart_at_s=3.0))
     result = vehicle.commander.set_mission(load_mission(MISSION))
     if not result.ok:
@@ -84,29 +82,30 @@ def fly(steps: int, estimator: str) -> dict[str, float]:
     acc: dict[str, list[int]] = {p: [] for p in PARTS + ("autopilot", "answer", "sim")}
     _timed(vehicle, acc)
     clock = time.perf_counter_ns
-    answers: list[bytes] = []
-    t1 = 0
+    on_hil_datagram = vehicle.on_hil_datagram
+    t_vehicle = [0]                 # this period's vehicle time, ns (the sim's frames included)
 
-    def answer(data: bytes) -> None:
-        # As autopilot/app.py sends it: the moment the HIL_ACTUATOR_CONTROLS exists.
-        acc["answer"].append(clock() - t1)
-        answers.append(data)
-    for _ in range(steps):
-        t0 = clock()
-        truth, reading, gps = sim.sense()
-        parts = [enc.hil_sensor(reading)]
-        if gps is not None:
-            parts.append(enc.hil_gps(gps))
-        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        datagram = b"".join(parts)
+    def timed_on_hil_datagram(data, now_wall_s, send_answer=None):
         t1 = clock()
-        vehicle.on_hil_datagram(datagram, time.monotonic(), answer)
-        t2 = clock()
-        found, _ = split_actuator_controls(answers.pop())
-        _, _, controls, mode = found[0]
-        sim.advance(sim.command_from_controls(controls[:6], bool(mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
-        acc["sim"].append(t1 - t0 + clock() - t2)
-        acc["autopilot"].append(t2 - t1)
+        if send_answer is None:     # the sim's own frames (PARAM_VALUE, STATUSTEXT): no answer
+            out = on_hil_datagram(data, now_wall_s)
+        else:
+            def answer(frame: bytes) -> None:
+                # As autopilot/app.py sends it: the moment the HIL_ACTUATOR_CONTROLS exists.
+                acc["answer"].append(clock() - t1)
+                send_answer(frame)
+            out = on_hil_datagram(data, now_wall_s, answer)
+        t_vehicle[0] += clock() - t1
+        return out
+
+    vehicle.on_hil_datagram = timed_on_hil_datagram
+    pair = LockstepPair(sim, vehicle)       # the harness's loop: the same bytes as the UDP pair
+    for _ in range(steps):
+        t_vehicle[0] = 0
+        t0 = clock()
+        pair.step(time.monotonic())
+        acc["sim"].append(clock() - t0 - t_vehicle[0])
+        acc["autopilot"].append(t_vehicle[0])
     if not acc["ctrl"]:
         raise SystemExit("the vehicle never flew: no controller steps to time")
     return {k: statistics.median(v) / 1000.0 for k, v in acc.items()}

@@ -33,8 +33,9 @@ from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.udp_link import UdpLink
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
 from sim.config import load_sim_config
-from sim.link.codec import Encoder, split_actuator_controls
+from sim.link.codec import split_actuator_controls
 from sim.link.hil import HilServer
+from sim.link.period import SimPeriod
 from sim.physics import hover_speeds
 
 _SENSOR_ID = mavlink.MAVLINK_MSG_ID_HIL_SENSOR
@@ -70,7 +71,7 @@ def compute_only_us(model: str, periods: int = 2000) -> float:
     sim = build_simulation(config, airframe, model, init_pos_ned_m=(0.0, 0.0, -5.0))
     w = hover_speeds(airframe)
     sim.plant.reset(p_W_m=(0.0, 0.0, -5.0), rotor_speed_rad_s=w)
-    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
+    period_io = SimPeriod(sim, mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))   # as sim/link/hil.py's
     controls = [x / m for x, m in zip(w, airframe.rotors.speed_max_rad_s)] + [0.0] * 10
     ap = mavlink.MAVLink(None, SYSTEM_ID, mavlink.MAV_COMP_ID_AUTOPILOT1)
     answers = {k * config.hil_period_usec: mavlink.MAVLink_hil_actuator_controls_message(
@@ -78,14 +79,9 @@ def compute_only_us(model: str, periods: int = 2000) -> float:
         for k in range(7 * periods + 1)}
 
     def period():
-        truth, reading, gps = sim.sense()
-        parts = [enc.hil_sensor(reading)]
-        if gps is not None:
-            parts.append(enc.hil_gps(gps))
-        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        b"".join(parts)
-        found, _ = split_actuator_controls(answers[reading.time_usec])
-        sim.advance(sim.command_from_controls(found[0][2][:6], True))
+        t_usec, _datagram = period_io.period_datagram()
+        found, _ = split_actuator_controls(answers[t_usec])
+        period_io.apply(found[0][2], found[0][3])
 
     return min(timeit.repeat(period, number=periods, repeat=7)) / periods * 1e6
 

@@ -4,8 +4,8 @@ Flies what `mq-scenario run configs/scenarios/task1_rigid_ekf.yaml --seed N` fli
 in ONE process and without sockets: the sim (sim.app.build_simulation, rigid plant,
 sensors on, the scenario's fault schedule) and the vehicle (autopilot.vehicle.Vehicle:
 estimator, commander + navigator on configs/missions/task1_rectangle.yaml, AT2FBC,
-allocator) exchange the same encoded HIL datagrams the lockstep link carries
-(bench/autopilot_step.py does the same for timing). 1 kHz physics, 250 Hz control,
+allocator) exchange the same encoded HIL datagrams the lockstep link carries, through
+the harness's in-process lockstep (mqharness/lockstep.py). 1 kHz physics, 250 Hz control,
 mission autostart at 3 s sim time (the runner's start_at_s), faults at 3 + 15 s.
 
 IAE over the 30 s from the mission start, as ground/report.py defines it: x, y, z
@@ -34,15 +34,14 @@ import numpy as np
 from autopilot.control import load_gains
 from autopilot.settings import load_settings
 from autopilot.vehicle import Vehicle
+from mqharness.lockstep import LockstepPair
 from ground.missions_format import load_mission
 from mqshared.airframe import load_airframe
-from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.metrics import iae_per_axis
 from mqshared.names import AXES, TASK1_FAULTS
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
 from sim.config import load_sim_config
 from sim.faults import FaultEvent, FaultSchedule, PlantChange
-from sim.link.codec import Encoder, split_actuator_controls
 
 ROOT = Path(__file__).resolve().parents[1]
 MISSION = ROOT / "configs" / "missions" / "task1_rectangle.yaml"
@@ -101,26 +100,18 @@ def fly(job: Job) -> Result:
     vehicle = Vehicle(settings)
     if not vehicle.commander.set_mission(wire_items(load_mission(MISSION))).ok:
         raise SystemExit("the vehicle refused the Task 1 mission")
-    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
-    armed_bit = mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    pair = LockstepPair(sim, vehicle)
     t_end = START_S + job.duration_s
     rows = []
     while sim.time_usec * 1e-6 <= t_end + 1e-9 and not sim.plant.crashed:
-        truth, reading, gps = sim.sense()
-        parts = [enc.hil_sensor(reading)]
-        if gps is not None:
-            parts.append(enc.hil_gps(gps))
-        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        box = vehicle.on_hil_datagram(b"".join(parts), 0.0)
-        found, _ = split_actuator_controls(box.hil[0])
-        _, _, controls, mode = found[0]
         t = sim.time_usec * 1e-6
+        truth = sim.plant.truth()           # the state this period's datagram reports
+        pair.step(0.0)
         out = vehicle._out
         if t >= START_S - 1e-9 and out is not None and out.armed:
             ref = out.reference
             rows.append((t, *np.subtract(truth.p_W_m, ref.p_W_m), *truth.euler_rad[:2],
                          math.remainder(truth.euler_rad[2] - ref.yaw_rad, 2.0 * math.pi)))
-        sim.advance(sim.command_from_controls(controls[:6], bool(mode & armed_bit)))
     a = np.array(rows)
     t = a[:, 0]
     iae, max_abs = iae_per_axis(t, a[:, 1:])

@@ -1,6 +1,7 @@
 """mq-scenario: fly scripted fault-injection scenarios and judge them (console script).
 
   mq-scenario run FILE [--out DIR] [--controller NAME] [--estimator NAME] [--speedup X] [--seed N]
+                        [--transport udp|inprocess]
   mq-scenario table FILES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR]
 
 ``run`` exits 0 when every expectation holds, 1 when one fails (or the run
@@ -20,7 +21,7 @@ from ground.errors import GroundError
 from ground.interrupts import signals_interrupt
 from mqshared.names import AXES, CONTROLLERS, UNITS
 from ground.scenario import load_scenario
-from ground.scenario_run import RunOptions, run_scenario
+from ground.scenario_run import TRANSPORTS, RunOptions, run_scenario
 from mqshared.strict_yaml import ConfigError
 
 
@@ -57,7 +58,7 @@ def _run(args) -> int:
     scn, items = load_scenario(args.file)
     out = Path(args.out) if args.out else Path("runs") / scn.name
     report = run_scenario(scn, items, RunOptions(out, args.controller, args.estimator, args.speedup, args.seed,
-                                                 figures=not args.no_figures))
+                                                 figures=not args.no_figures, transport=args.transport))
     print(summary_text(report))
     print(f"\nreport: {out / 'report.json'}\nlog: {out / 'flight.tlog'}")
     if report.get("figures"):
@@ -150,6 +151,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--speedup", type=_speedup, default=0.0, help="times real time; 0 = flat out (default)")
     r.add_argument("--seed", type=_seed)
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    r.add_argument("--transport", choices=TRANSPORTS, default="udp",
+                   help="udp: sim and autopilot as two programs (default); inprocess: one program, no HIL socket")
     t = sub.add_parser("table", help="run scenarios x controllers, print a Table-3-style table")
     t.add_argument("files", nargs="+")
     t.add_argument("--controllers", default=",".join(CONTROLLERS))

@@ -53,6 +53,12 @@ class RunOptions:
     seed: int | None = None
     figures: bool = True
     wall_limit_s: float = 300.0         # a run that takes longer than this is abandoned
+    transport: str = "udp"              # TRANSPORTS: two programs over UDP, or one (mqharness)
+
+
+# udp: the sim and the autopilot as two programs over the HIL link; inprocess: both in
+# one program (python -m mqharness.run), the same bytes without the HIL socket.
+TRANSPORTS = ("udp", "inprocess")
 
 
 def free_udp_ports(n: int) -> list[int]:
@@ -113,6 +119,8 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     controller = opts.controller or scn.controller
     estimator = opts.estimator or scn.estimator
     seed = scn.seed if opts.seed is None else opts.seed
+    if opts.transport not in TRANSPORTS:
+        raise ValueError(f"transport {opts.transport!r}: expected one of {', '.join(TRANSPORTS)}")
     hil, gcs, listen = free_udp_ports(3)
     faults_path = out / "faults.yaml"
     faults_path.write_text(sim_schedule_yaml(scn))
@@ -121,21 +129,25 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     py = sys.executable
     tlog_path = out / "flight.tlog"
     tlog = TlogWriter(tlog_path)
-    ap = _Child("autopilot", [py, "-m", "autopilot", "--hil", f"{LOOPBACK}:{hil}", "--gcs", f"{LOOPBACK}:{gcs}",
-                              "--gcs-listen", f"{LOOPBACK}:{listen}", "--controller", controller,
-                              "--estimator", estimator, "--autostart-at", repr(scn.start_at_s)], out)
-    sim = None
+    vehicle_args = ["--gcs", f"{LOOPBACK}:{gcs}", "--gcs-listen", f"{LOOPBACK}:{listen}",
+                    "--controller", controller, "--estimator", estimator, "--autostart-at", repr(scn.start_at_s)]
+    sim_args = ["--speedup", repr(opts.speedup), "--seed", str(seed), "--noise", "on" if scn.noise else "off",
+                "--model", scn.model, "--faults", str(faults_path), "--init-yaw", repr(scn.initial_yaw_rad),
+                "--duration", repr(scn.start_at_s + scn.flight_s), "--summary", str(summary_path),
+                "--start-on-stdin"]
+    if opts.transport == "inprocess":
+        # One program hosts both; it holds the flight until the start line, serving the upload.
+        ap = sim = _Child("harness", [py, "-m", "mqharness.run", *vehicle_args, "--sim", *sim_args], out,
+                          start_line=True)
+    else:
+        ap = _Child("autopilot", [py, "-m", "autopilot", "--hil", f"{LOOPBACK}:{hil}", *vehicle_args], out)
+        sim = None
     conn = None
     try:
         # The sim loads (imports, configs, plant) and binds while the vehicle starts and
         # takes the mission, and only then serves: nothing flies before the upload is done.
-        sim = _Child("sim", [py, "-m", "sim", "--hil", f"{LOOPBACK}:{hil}", "--speedup", repr(opts.speedup),
-                             "--seed", str(seed), "--noise", "on" if scn.noise else "off",
-                             "--model", scn.model, "--faults", str(faults_path),
-                             "--init-yaw", repr(scn.initial_yaw_rad),
-                             "--duration", repr(scn.start_at_s + scn.flight_s),
-                             "--summary", str(summary_path), "--start-on-stdin"], out,
-                     start_line=True)
+        if sim is None:
+            sim = _Child("sim", [py, "-m", "sim", "--hil", f"{LOOPBACK}:{hil}", *sim_args], out, start_line=True)
         conn = Connection(f"udpin:{LOOPBACK}:{gcs}", tlog=tlog)
         conn.start_heartbeat()
         conn.wait_heartbeat(timeout_s=15.0)
@@ -146,19 +158,20 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
             if time.monotonic() > deadline:
                 raise GroundError(f"scenario {scn.name}: the sim did not finish {scn.start_at_s + scn.flight_s:g} s "
                                   f"of sim time within {opts.wall_limit_s:g} s wall")
-            if ap.proc.poll() is not None:
+            if ap is not sim and ap.proc.poll() is not None:
                 _child_failed(scn, ap)
             conn.record_raw(0.02)
         # The sim has flown its run (its summary is written before it exits): the vehicle
         # stops now, while the sim exits, instead of after it; its last frames are recorded.
-        ap.request_stop()
+        if ap is not sim:                       # the harness ends by itself after its summary
+            ap.request_stop()
         ap_deadline = time.monotonic() + _STOP_WAIT_S
         while ap.proc.poll() is None and time.monotonic() < ap_deadline:
             conn.record_raw(0.02)
         conn.record_raw(0.0)
         sim.stop(ask=False)                     # it has flown its run and is exiting
     finally:
-        if sim is not None:
+        if sim is not None and sim is not ap:
             sim.stop()
         ap.stop()
         if conn is not None:

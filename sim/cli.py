@@ -25,10 +25,11 @@ from mqshared.mavlink_ids import HIL_PORT, LOOPBACK, SIM_COMPONENT, SYSTEM_ID, p
 from mqshared.strict_yaml import ConfigError
 from mqshared.udp_link import UdpLink
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
-from sim.config import load_sim_config
+from sim.config import SimConfig, load_sim_config
 from sim.faults import FaultSchedule, load_fault_schedule, parse_losses, schedule_states
 from sim.link.hil import HilServer
 from sim.physics import MODELS
+from sim.simulation import Simulation
 
 
 class _Parser(argparse.ArgumentParser):
@@ -76,7 +77,8 @@ def _finite(text: str) -> float:
     return value
 
 
-def _run_parser() -> _Parser:
+def run_parser() -> _Parser:
+    """The options of a run (also the in-process harness's sim options, mqharness/run.py)."""
     p = _Parser(prog="mq-sim", description="The modified-quadrotor plant over a lockstep MAVLink HIL link. "
                 "Subcommands: 'mq-sim feasibility --help', 'mq-sim selfcheck'.")
     p.add_argument("--airframe", default=str(DEFAULT_AIRFRAME), help="plant truth (airframe YAML)")
@@ -98,13 +100,18 @@ def _run_parser() -> _Parser:
     return p
 
 
-def _run(argv: list[str]) -> int:
-    args = _run_parser().parse_args(argv)
+def simulation_from_args(args) -> tuple[SimConfig, Simulation]:
+    """The sim config and a ready Simulation for parsed run options (ConfigError for bad files)."""
     config = load_sim_config(args.config)
     airframe = load_airframe(args.airframe)
     schedule = load_fault_schedule(args.faults) if args.faults else FaultSchedule()
-    sim = build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
-                           args.init_pos, args.init_yaw)
+    return config, build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
+                                    args.init_pos, args.init_yaw)
+
+
+def _run(argv: list[str]) -> int:
+    args = run_parser().parse_args(argv)
+    config, sim = simulation_from_args(args)
     host, port = parse_endpoint(args.hil)
     try:
         link = UdpLink(bind=(host, port), system_id=SYSTEM_ID, component_id=SIM_COMPONENT)

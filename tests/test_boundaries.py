@@ -48,6 +48,21 @@ def test_shared_package_imports_no_program():
     assert not bad, bad
 
 
+HARNESS = "mqharness"       # the one package that may host the sim and the vehicle in one process
+
+
+@pytest.mark.parametrize("package", PROGRAMS + ("mqshared",))
+def test_only_the_harness_hosts_both_and_nothing_imports_it(package):
+    """ground/ starts the harness as a program (python -m mqharness.run), never imports it."""
+    bad = [str(f.relative_to(ROOT)) for f in py_files(package) if HARNESS in imported_roots(f)]
+    assert not bad, bad
+
+
+def test_the_harness_imports_no_ground():
+    bad = [str(f.relative_to(ROOT)) for f in py_files(HARNESS) if "ground" in imported_roots(f)]
+    assert py_files(HARNESS) and not bad, bad
+
+
 @pytest.mark.parametrize("rel", PURE)
 def test_pure_layers_do_no_io(rel):
     bad = []

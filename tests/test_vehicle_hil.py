@@ -1,20 +1,20 @@
 """The vehicle in-process, no sockets: fed datagrams built by the sim's own classes.
 
-A HilBench closes the loop the way the two programs do over UDP: the sim's
-Simulation + Encoder build each period's datagram (HIL_SENSOR, HIL_GPS when due,
-HIL_STATE_QUATERNION), Vehicle.on_hil_datagram answers, the sim's
-split_actuator_controls decodes the answer and Simulation.advance applies it.
-Wall time is a number the bench advances (4 ms per period, as at speedup 1).
+A HilBench closes the loop with the harness's in-process lockstep
+(mqharness/lockstep.py: the sim's period datagram, Vehicle.on_hil_datagram, the
+answer decoded and applied, as the two programs do over UDP). Wall time is a
+number the bench advances (4 ms per period, as at speedup 1).
 """
 import pytest
 
 from autopilot.settings import load_settings
 from autopilot.vehicle import Vehicle
+from mqharness.lockstep import LockstepPair
 from mqshared.airframe import load_airframe
-from mqshared.mavlink_ids import GCS_COMPONENT, GCS_SYSTEM_ID, SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.mavlink_ids import GCS_COMPONENT, GCS_SYSTEM_ID, SYSTEM_ID, mavlink
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
 from sim.config import load_sim_config
-from sim.link.codec import Encoder, split_actuator_controls
+from sim.link.codec import split_actuator_controls
 
 LOCKSTEP = mavlink.HIL_ACTUATOR_CONTROLS_FLAGS_LOCKSTEP
 ARMED = mavlink.MAV_MODE_FLAG_SAFETY_ARMED
@@ -29,21 +29,32 @@ def new_sim(seed=1):
 
 class HilBench:
     def __init__(self, estimator="truth"):
-        self.sim = new_sim()
-        self.encoder = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
-        self.vehicle = Vehicle(load_settings("at2fbc", estimator))
+        self.pair = LockstepPair(new_sim(), Vehicle(load_settings("at2fbc", estimator)))
         self.gcs = mavlink.MAVLink(None, GCS_SYSTEM_ID, GCS_COMPONENT)
         self.parser = mavlink.MAVLink(None, 0, 0)
         self.wall = 0.0
         self.to_gcs, self.to_hil, self.log = [], [], []
-        self.last_datagram = None
+
+    # A new sim (a restarted sim process) or vehicle gets a new pair: its frames are numbered afresh.
+    @property
+    def sim(self):
+        return self.pair.sim
+
+    @sim.setter
+    def sim(self, sim):
+        self.pair = LockstepPair(sim, self.pair.vehicle)
+
+    @property
+    def vehicle(self):
+        return self.pair.vehicle
+
+    @vehicle.setter
+    def vehicle(self, vehicle):
+        self.pair = LockstepPair(self.pair.sim, vehicle)
 
     def datagram(self):
-        sim, enc = self.sim, self.encoder
-        truth, reading, gps = sim.sense()
-        parts = [enc.hil_sensor(reading)] + ([enc.hil_gps(gps)] if gps is not None else [])
-        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        return reading.time_usec, b"".join(parts)
+        """(time_usec, bytes) of the next period's sensor datagram, not yet fed to the vehicle."""
+        return self.pair.period.period_datagram()
 
     def _take(self, box):
         for data in box.gcs:
@@ -63,14 +74,11 @@ class HilBench:
     def step(self, n=1):
         """n lockstep periods; returns the last (sensor time_usec, answer)."""
         for _ in range(n):
-            t_usec, data = self.datagram()
-            self.last_datagram = data
-            answer, _ = self.feed(data)
+            self._take(self.pair.step(self.wall))
+            found, _ = split_actuator_controls(self.pair.last_answer)
             self.wall += PERIOD_WALL_S
             self._take(self.vehicle.on_wall_tick(self.wall))
-            _t, _flags, controls, mode = answer
-            self.sim.advance(self.sim.command_from_controls(controls[:6], bool(mode & ARMED)))
-        return t_usec, answer
+        return found[0][0], found[0]
 
     def command(self, command, *params):
         p = list(params) + [0.0] * (7 - len(params))

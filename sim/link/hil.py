@@ -1,6 +1,7 @@
 """The HIL link in lockstep: the only sim code that touches sockets and the wall clock.
 
-Owns: the loop of docs/architecture.md "The HIL link":
+Owns: the loop of docs/architecture.md "The HIL link" (the frames of a period
+and applying the answer are sim/link/period.py's, shared with mqharness/):
 1. send nothing until an autopilot's HEARTBEAT arrives (autopilot field not
    MAV_AUTOPILOT_INVALID, so a ground tool or another sim cannot capture the
    link); its sender becomes the peer, and such a HEARTBEAT from another
@@ -33,23 +34,34 @@ import sys
 import time
 from dataclasses import dataclass
 
-from mqshared.mavlink_ids import MAVLINK_VERSION, mavlink
 from mqshared.udp_link import UdpLink
-from sim.link.codec import Encoder, split_actuator_controls
-from sim.link.services import SimServices
+from sim.link.codec import split_actuator_controls
+from sim.link.period import SimPeriod, from_autopilot
 from sim.simulation import Simulation
 
 _POLL_S = 0.1                   # longest single select, so a stop request is seen quickly
 _DEBT_FLOOR_S = -0.1
 _MIN_SLEEP_S = 0.001
-_HEARTBEAT_PERIOD_USEC = 1_000_000
-_ARMED = mavlink.MAV_MODE_FLAG_SAFETY_ARMED
 SPIN_S = 0.0005
 
 
-def _from_autopilot(msg) -> bool:
-    return (msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT
-            and msg.autopilot != mavlink.MAV_AUTOPILOT_INVALID)
+class Pacer:
+    """Real-time pacing with a sleep debt (the module docstring); the harness paces with it too."""
+
+    def __init__(self, start_s: float):
+        self._last_frame = start_s
+        self._debt = 0.0
+
+    def pace(self, target_s: float) -> None:
+        """Sleep so that frames come ``target_s`` apart on average."""
+        now = time.perf_counter()
+        self._debt = max(_DEBT_FLOOR_S, self._debt + target_s - (now - self._last_frame))
+        if self._debt > _MIN_SLEEP_S:
+            time.sleep(self._debt)
+            after = time.perf_counter()
+            self._debt -= after - now
+            now = after
+        self._last_frame = now
 
 
 @dataclass(frozen=True)
@@ -86,16 +98,13 @@ class HilServer:
         self.spin_s = SPIN_S if speedup == 0.0 or speedup >= 5.0 else 0.0
         self.duration_usec = None if duration_s is None else round(duration_s * 1e6)
         self.out = out if out is not None else sys.stdout
-        self.encoder = Encoder(link.mav)
-        self.services = SimServices(sim, link.mav.srcSystem, link.mav.srcComponent)
+        # The period's frames, packed with the link's ids and sequence counter (sim/link/period.py).
+        self.period = SimPeriod(sim, link.mav)
         self.own_s: list[float] | None = [] if record_own_time else None
         self.send_s: list[float] | None = [] if record_own_time else None
         self.stop_requested = False
         self.resends = 0
         self.stale_controls = 0
-        self._next_heartbeat_usec = 0
-        self._heartbeat = mavlink.MAVLink_heartbeat_message(
-            mavlink.MAV_TYPE_GENERIC, mavlink.MAV_AUTOPILOT_INVALID, 0, 0, mavlink.MAV_STATE_ACTIVE, MAVLINK_VERSION)
 
     def request_stop(self) -> None:
         """Ask the loop to end after the current wait (safe from a signal handler)."""
@@ -113,8 +122,7 @@ class HilServer:
             # keep the cyclic collector from rescanning it thousands of times per second.
             gc.freeze()
             wall0 = time.perf_counter()
-            self._last_frame = wall0
-            self._debt = 0.0
+            self._pacer = Pacer(wall0)
             while not self.stop_requested and (self.duration_usec is None
                                                or self.sim.time_usec < self.duration_usec):
                 self._period()
@@ -132,7 +140,7 @@ class HilServer:
         self.say(f"sim: listening on {host}:{port}, waiting for an autopilot HEARTBEAT")
         while not self.stop_requested:
             for data, addr in self.link.recv_datagrams(_POLL_S):
-                if any(_from_autopilot(m) for m in self.link.parse(data)):
+                if any(from_autopilot(m) for m in self.link.parse(data)):
                     self._lock_peer(addr)
                     return True
         return False
@@ -144,27 +152,17 @@ class HilServer:
 
     def _period(self) -> None:
         t_start = time.perf_counter()
-        sim, link, enc = self.sim, self.link, self.encoder
-        for msg in self.services.pending():
-            link.send(msg)
-        truth, reading, gps = sim.sense()
-        t_usec = reading.time_usec
-        parts = [enc.hil_sensor(reading)]
-        if gps is not None:
-            parts.append(enc.hil_gps(gps))
-        parts.append(enc.hil_state_quaternion(t_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        if t_usec >= self._next_heartbeat_usec:
-            self._next_heartbeat_usec += _HEARTBEAT_PERIOD_USEC
-            parts.append(link.pack(self._heartbeat))
-        datagram = b"".join(parts)
+        sim, link, period = self.sim, self.link, self.period
+        for frame in period.pending():
+            link.send_bytes(frame)
+        t_usec, datagram = period.period_datagram()
         t_send = time.perf_counter()
         link.send_bytes(datagram)
         send_s = time.perf_counter() - t_send
         answer, waited = self._await_controls(t_usec, datagram)
         if answer is None:
             return
-        controls, mode = answer
-        sim.advance(sim.command_from_controls(controls[:6], bool(mode & _ARMED)))
+        period.apply(*answer)
         for _level, text in sim.notices:
             self.say(text)
         t_end = time.perf_counter()
@@ -172,7 +170,7 @@ class HilServer:
             self.own_s.append(t_end - t_start - waited)
             self.send_s.append(send_s)
         if self.speedup > 0.0:
-            self._pace(sim.period_usec * 1e-6 / self.speedup)
+            self._pacer.pace(sim.period_usec * 1e-6 / self.speedup)
 
     def _await_controls(self, t_usec: int, datagram: bytes):
         """((controls, mode), seconds blocked) for the answer to ``t_usec``; (None, s) on stop."""
@@ -217,20 +215,7 @@ class HilServer:
         return None, waited
 
     def _serve(self, msgs, addr) -> None:
-        for msg in msgs:
-            if msg.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
-                if addr != self.link.peer and _from_autopilot(msg):
-                    self._lock_peer(addr)
-                continue
-            for reply in self.services.handle(msg):
-                self.link.send(reply)
-
-    def _pace(self, target_s: float) -> None:
-        now = time.perf_counter()
-        self._debt = max(_DEBT_FLOOR_S, self._debt + target_s - (now - self._last_frame))
-        if self._debt > _MIN_SLEEP_S:
-            time.sleep(self._debt)
-            after = time.perf_counter()
-            self._debt -= after - now
-            now = after
-        self._last_frame = now
+        if any(addr != self.link.peer and from_autopilot(m) for m in msgs):
+            self._lock_peer(addr)
+        for reply in self.period.serve(msgs):
+            self.link.send_bytes(reply)
