@@ -30,7 +30,8 @@ def parser() -> argparse.ArgumentParser:
     p.add_argument("--hil", default=f"{LOOPBACK}:{HIL_PORT}", help="the sim's HIL address (HOST:PORT)")
     p.add_argument("--gcs", default=f"{LOOPBACK}:{GCS_PORT}", help="where telemetry goes (HOST:PORT)")
     p.add_argument("--gcs-listen", default=f"{LOOPBACK}:{AUTOPILOT_GCS_PORT}",
-                   help="where ground tools reach the vehicle (HOST:PORT)")
+                   help="where ground tools reach the vehicle (HOST:PORT; port 0: any free one, "
+                        "ground tools learn it from the telemetry's source)")
     p.add_argument("--controller", default="at2fbc", choices=CONTROLLERS)
     p.add_argument("--estimator", default=DEFAULT_ESTIMATOR, choices=ESTIMATORS)
     p.add_argument("--rate", type=float, default=250.0, help="control rate in sim Hz (default 250)")
@@ -66,7 +67,8 @@ def _main(argv: list[str] | None) -> int:
         from autopilot.app import run
 
         settings = settings_from_args(args)
-        hil, gcs, listen = (parse_endpoint(x) for x in (args.hil, args.gcs, args.gcs_listen))
+        hil, gcs = parse_endpoint(args.hil), parse_endpoint(args.gcs)
+        listen = parse_endpoint(args.gcs_listen, listen=True)
     except (ConfigError, ValueError) as exc:
         print(f"mq-autopilot: {exc}", file=sys.stderr)
         return 2

@@ -48,7 +48,8 @@ class Connection:
                  system_id: int = GCS_SYSTEM_ID, component_id: int = GCS_COMPONENT):
         if not url.startswith(_URL_KINDS) or url.count(":") != 2:
             raise ValueError(f"{url!r}: expected udpin:HOST:PORT, udpout:HOST:PORT or tcp:HOST:PORT")
-        parse_endpoint(url.split(":", 1)[1])            # the port must be 1..65535: one line, not a traceback
+        # the port must be 1..65535 (udpin: 0 = any free one, see local_port): one line, not a traceback
+        parse_endpoint(url.split(":", 1)[1], listen=url.startswith("udpin:"))
         try:
             self._link = mavutil.mavlink_connection(url, source_system=system_id,
                                                     source_component=component_id,
@@ -67,6 +68,11 @@ class Connection:
         self._stop = threading.Event()
         self._heartbeat: threading.Thread | None = None
         self._raw_buffer_set = False
+
+    @property
+    def local_port(self) -> int:
+        """The UDP port this end is bound to (the one chosen for udpin:HOST:0)."""
+        return self._link.port.getsockname()[1]
 
     # ---- sending --------------------------------------------------------------------
     def send(self, msg) -> None:

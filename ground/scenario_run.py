@@ -1,13 +1,16 @@
 """Fly one scenario: start the pair, upload, record, stop, report (mq-scenario run).
 
 Owns the run, in this order (every wait bounded, every child stopped):
-1. free loopback ports for the HIL link and the ground link, so runs never collide;
-2. the autopilot, told to arm and start its mission at the exact sim time
+1. the ground's loopback port, bound on port 0 (any free one); every other port is
+   also bound on 0 by its owner and learnt (the sim prints its HIL port, the
+   vehicle's ground port is its telemetry's source), so runs side by side never clash;
+2. the sim, with the scenario's faults and plant changes as its schedule on
+   absolute sim time, seed, noise, model, initial yaw and --duration, held
+   (--start-on-stdin) once bound;
+3. the autopilot, told to arm and start its mission at the exact sim time
    ``start_at_s`` (--autostart-at), so the flight never depends on how fast this
-   process or the machine is;
-3. the sim, with the scenario's faults and plant changes as its schedule on
-   absolute sim time, seed, noise, model, initial yaw and --duration, started at
-   the same time but held (--start-on-stdin) until
+   process or the machine is (with ``transport="inprocess"`` one program,
+   python -m mqharness.run, is both 2 and 3, with no HIL socket); the sim waits until
 4. the mission upload over MAVLink is done: nothing flies before it;
 5. recording every datagram the vehicle sends into DIR/flight.tlog (raw, no
    parsing on the hot path) until the sim has written its summary (it has flown
@@ -22,7 +25,6 @@ from __future__ import annotations
 
 import json
 import re
-import socket
 import subprocess
 import sys
 import time
@@ -40,6 +42,8 @@ from mqshared.mavlink_ids import LOOPBACK
 
 _STARTED = re.compile(r"Autostart: mission started at t = ([0-9.]+) s")
 _STOP_WAIT_S = 3.0
+_BOUND = re.compile(r"sim: HIL port bound at [^ ]+:([0-9]+),")
+_BIND_WAIT_S = 15.0
 _CONTROL_PERIOD_S = 0.004       # the autopilot's default control period (250 Hz)
 _TELEMETRY_PERIOD_S = 0.025     # the truth and the reference are streamed every 20 ms of sim time
 
@@ -59,17 +63,6 @@ class RunOptions:
 # udp: the sim and the autopilot as two programs over the HIL link; inprocess: both in
 # one program (python -m mqharness.run), the same bytes without the HIL socket.
 TRANSPORTS = ("udp", "inprocess")
-
-
-def free_udp_ports(n: int) -> list[int]:
-    socks = [socket.socket(socket.AF_INET, socket.SOCK_DGRAM) for _ in range(n)]
-    try:
-        for s in socks:
-            s.bind((LOOPBACK, 0))
-        return [s.getsockname()[1] for s in socks]
-    finally:
-        for s in socks:
-            s.close()
 
 
 class _Child:
@@ -121,7 +114,6 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     seed = scn.seed if opts.seed is None else opts.seed
     if opts.transport not in TRANSPORTS:
         raise ValueError(f"transport {opts.transport!r}: expected one of {', '.join(TRANSPORTS)}")
-    hil, gcs, listen = free_udp_ports(3)
     faults_path = out / "faults.yaml"
     faults_path.write_text(sim_schedule_yaml(scn))
     summary_path = out / "sim_summary.json"
@@ -129,26 +121,29 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     py = sys.executable
     tlog_path = out / "flight.tlog"
     tlog = TlogWriter(tlog_path)
-    vehicle_args = ["--gcs", f"{LOOPBACK}:{gcs}", "--gcs-listen", f"{LOOPBACK}:{listen}",
-                    "--controller", controller, "--estimator", estimator, "--autostart-at", repr(scn.start_at_s)]
     sim_args = ["--speedup", repr(opts.speedup), "--seed", str(seed), "--noise", "on" if scn.noise else "off",
                 "--model", scn.model, "--faults", str(faults_path), "--init-yaw", repr(scn.initial_yaw_rad),
                 "--duration", repr(scn.start_at_s + scn.flight_s), "--summary", str(summary_path),
                 "--start-on-stdin"]
-    if opts.transport == "inprocess":
-        # One program hosts both; it holds the flight until the start line, serving the upload.
-        ap = sim = _Child("harness", [py, "-m", "mqharness.run", *vehicle_args, "--sim", *sim_args], out,
-                          start_line=True)
-    else:
-        ap = _Child("autopilot", [py, "-m", "autopilot", "--hil", f"{LOOPBACK}:{hil}", *vehicle_args], out)
-        sim = None
-    conn = None
+    ap = sim = conn = None
     try:
-        # The sim loads (imports, configs, plant) and binds while the vehicle starts and
-        # takes the mission, and only then serves: nothing flies before the upload is done.
-        if sim is None:
-            sim = _Child("sim", [py, "-m", "sim", "--hil", f"{LOOPBACK}:{hil}", *sim_args], out, start_line=True)
-        conn = Connection(f"udpin:{LOOPBACK}:{gcs}", tlog=tlog)
+        # Every port is bound by its owner on port 0 and learnt, never picked and hoped free,
+        # so runs side by side never clash: the ground's first (it is --gcs), the vehicle's
+        # ground port is learnt from its telemetry, the sim's HIL port from its output.
+        conn = Connection(f"udpin:{LOOPBACK}:0", tlog=tlog)
+        vehicle_args = ["--gcs", f"{LOOPBACK}:{conn.local_port}", "--gcs-listen", f"{LOOPBACK}:0",
+                        "--controller", controller, "--estimator", estimator, "--autostart-at",
+                        repr(scn.start_at_s)]
+        if opts.transport == "inprocess":
+            # One program hosts both; it holds the flight until the start line, serving the upload.
+            ap = sim = _Child("harness", [py, "-m", "mqharness.run", *vehicle_args, "--sim", *sim_args], out,
+                              start_line=True)
+        else:
+            # The sim loads (imports, configs, plant) and binds, then waits for the start line
+            # while the vehicle starts and takes the mission: nothing flies before the upload.
+            sim = _Child("sim", [py, "-m", "sim", "--hil", f"{LOOPBACK}:0", *sim_args], out, start_line=True)
+            hil = _bound_hil_port(scn, sim)
+            ap = _Child("autopilot", [py, "-m", "autopilot", "--hil", f"{LOOPBACK}:{hil}", *vehicle_args], out)
         conn.start_heartbeat()
         conn.wait_heartbeat(timeout_s=15.0)
         upload(conn, items)
@@ -173,13 +168,27 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     finally:
         if sim is not None and sim is not ap:
             sim.stop()
-        ap.stop()
+        if ap is not None:
+            ap.stop()
         if conn is not None:
             conn.close()
         tlog.close()
     summary = _sim_summary(scn, sim, out)
     flight_wall_s = time.monotonic() - wall0
     return _report(scn, items, controller, estimator, seed, out, summary, wall0, flight_wall_s, opts)
+
+
+def _bound_hil_port(scn: Scenario, sim: "_Child") -> int:
+    """The HIL port the sim bound (it prints it before waiting for the start line)."""
+    deadline = time.monotonic() + _BIND_WAIT_S
+    while time.monotonic() < deadline:
+        if (m := _BOUND.search(sim.text())):
+            return int(m.group(1))
+        if sim.proc.poll() is not None:
+            _child_failed(scn, sim)
+        time.sleep(0.01)
+    raise GroundError(f"scenario {scn.name}: the sim did not bind its HIL port within {_BIND_WAIT_S:g} s "
+                      f"(see {sim.log_path})")
 
 
 def _child_failed(scn: Scenario, child: "_Child"):

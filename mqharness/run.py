@@ -122,7 +122,7 @@ def main(argv: list[str] | None = None) -> int:
         sargs = sim_cli.run_parser().parse_args(sim_argv)
         settings = vehicle_cli.settings_from_args(vargs)
         _config, sim = sim_cli.simulation_from_args(sargs)
-        gcs, listen = parse_endpoint(vargs.gcs), parse_endpoint(vargs.gcs_listen)
+        gcs, listen = parse_endpoint(vargs.gcs), parse_endpoint(vargs.gcs_listen, listen=True)
     except (ConfigError, ValueError) as exc:
         print(f"mq-harness: {exc}", file=sys.stderr)
         return 2

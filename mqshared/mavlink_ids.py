@@ -30,8 +30,9 @@ GCS_PORT = 14550         # the autopilot sends telemetry here (QGC/MAVProxy defa
 AUTOPILOT_GCS_PORT = 14580  # the autopilot listens for ground tools here
 
 
-def parse_endpoint(text: str, default_host: str = LOOPBACK) -> tuple[str, int]:
-    """Parse ``HOST:PORT`` or ``PORT``; raise ValueError with a one-line reason."""
+def parse_endpoint(text: str, default_host: str = LOOPBACK, listen: bool = False) -> tuple[str, int]:
+    """Parse ``HOST:PORT`` or ``PORT``; raise ValueError with a one-line reason.
+    ``listen``: an address to bind, where port 0 means any free port (the bound one is reported)."""
     host, sep, port = text.rpartition(":")
     if not sep:
         host, port = default_host, text
@@ -39,6 +40,6 @@ def parse_endpoint(text: str, default_host: str = LOOPBACK) -> tuple[str, int]:
         number = int(port)
     except ValueError:
         raise ValueError(f"{text!r}: expected HOST:PORT") from None
-    if not 0 < number < 65536:
-        raise ValueError(f"{text!r}: port must be 1..65535")
+    if not (0 if listen else 1) <= number < 65536:
+        raise ValueError(f"{text!r}: port must be {0 if listen else 1}..65535" + (" (0: any free port)" if listen else ""))
     return host or default_host, number

@@ -83,7 +83,7 @@ def run_parser() -> _Parser:
                 "Subcommands: 'mq-sim feasibility --help', 'mq-sim selfcheck'.")
     p.add_argument("--airframe", default=str(DEFAULT_AIRFRAME), help="plant truth (airframe YAML)")
     p.add_argument("--config", default=str(DEFAULT_CONFIG), help="sim settings YAML")
-    p.add_argument("--hil", default=f"{LOOPBACK}:{HIL_PORT}", help="UDP address to listen on (HOST:PORT)")
+    p.add_argument("--hil", default=f"{LOOPBACK}:{HIL_PORT}", help="UDP address to listen on (HOST:PORT; port 0: any free one, reported)")
     p.add_argument("--speedup", type=_nonneg_float, default=1.0, help="times real time; 0 = flat out")
     p.add_argument("--seed", type=_seed, default=None, help="noise seed (default: the config's)")
     p.add_argument("--noise", choices=("on", "off"), default="on", help="off: ideal sensors")
@@ -112,7 +112,7 @@ def simulation_from_args(args) -> tuple[SimConfig, Simulation]:
 def _run(argv: list[str]) -> int:
     args = run_parser().parse_args(argv)
     config, sim = simulation_from_args(args)
-    host, port = parse_endpoint(args.hil)
+    host, port = parse_endpoint(args.hil, listen=True)
     try:
         link = UdpLink(bind=(host, port), system_id=SYSTEM_ID, component_id=SIM_COMPONENT)
     except OSError as exc:
@@ -122,6 +122,10 @@ def _run(argv: list[str]) -> int:
     with link:
         # Bound before the start line: the autopilot's HEARTBEATs wait in the socket, so
         # lockstep starts the moment the line comes (not at the autopilot's next call).
+        if args.start_on_stdin:
+            # For launchers that asked for any free port (--hil HOST:0): the one bound.
+            bound = link.local_address
+            print(f"sim: HIL port bound at {bound[0]}:{bound[1]}, waiting for the start line", flush=True)
         if args.start_on_stdin and not sys.stdin.readline():
             print("mq-sim: standard input closed before the start line: not starting", file=sys.stderr)
             return 1

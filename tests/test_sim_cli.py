@@ -32,7 +32,7 @@ def run(capsys, *argv):
     (("--noise", "maybe"), "--noise"),
     (("--init-pos", "1,2"), "--init-pos"),
     (("--init-pos", "0,0,5"), "below the ground"),
-    (("--hil", "localhost:99999"), "port must be 1..65535"),
+    (("--hil", "localhost:99999"), "port must be 0..65535 (0: any free port)"),
     (("--faults", "/nonexistent.yaml"), "/nonexistent.yaml: file not found"),
     (("--airframe", "configs/sim/default.yaml"), "unknown key"),
     (("feasibility", "--loss", "7=1"), "motor must be 1..6"),
