@@ -3,11 +3,16 @@
   mq-scenario run FILE [--out DIR] [--controller NAME] [--estimator NAME] [--speedup X] [--seed N]
                         [--transport udp|inprocess]
   mq-scenario table FILES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR]
+  mq-scenario campaign FILE --out DIR [--workers N] [--engine local|dask] [--address ADDR]
+                        [--transport inprocess|udp] [--keep-logs]
 
 ``run`` exits 0 when every expectation holds, 1 when one fails (or the run
 itself fails), 2 for bad input. ``table`` runs each scenario with each
 controller and prints a Table-3-style markdown table with the paper's published
-values beside ours (and writes DIR/table.json and DIR/table.md).
+values beside ours (and writes DIR/table.json and DIR/table.md). ``campaign``
+runs a campaign file (configs/campaigns/README.md; ground/campaign_run.py) and
+exits 0 when it finished, whatever its success rate; an interrupted one resumes
+when the same command is given again.
 """
 from __future__ import annotations
 
@@ -157,14 +162,50 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("files", nargs="+")
     t.add_argument("--controllers", default=",".join(CONTROLLERS))
     t.add_argument("--out", default="runs/table")
+    c = sub.add_parser("campaign", help="run a campaign file: a grid or random draws of scenario runs")
+    c.add_argument("file")
+    c.add_argument("--out", required=True, help="output directory (runs.jsonl, summary.md, ...); resumes")
+    c.add_argument("--workers", type=_workers,
+                   help="parallel runs (default: the core count; half of it with --transport udp)")
+    c.add_argument("--engine", choices=("local", "dask"), default="local")
+    c.add_argument("--address", help="Dask scheduler address, e.g. tcp://host:8786 (default: a local cluster)")
+    c.add_argument("--transport", choices=TRANSPORTS, default="inprocess")
+    c.add_argument("--keep-logs", action="store_true", help="keep every run's tlog, not only the failed ones'")
     return p
+
+
+def _campaign(args) -> int:
+    from ground.campaign import load_campaign
+    from ground.campaign_run import CampaignOptions, run_campaign
+
+    plan = load_campaign(args.file)
+    opts = CampaignOptions(Path(args.out), args.workers, args.engine, args.address, args.transport,
+                           args.keep_logs)
+    try:
+        result = run_campaign(plan, opts)
+    except KeyboardInterrupt:
+        print(f"mq-scenario: campaign interrupted; the finished runs are in {opts.out_dir / 'runs.jsonl'}: "
+              "the same command runs the rest", file=sys.stderr)
+        return 130
+    out = opts.out_dir
+    print(f"campaign {plan.campaign.name}: {result['done']} of {result['total']} runs finished "
+          f"({result['ran']} now), {result['failed']} failed")
+    print(f"runs: {out / 'runs.jsonl'}\nsummary: {out / 'summary.md'}, {out / 'summary.csv'}")
+    return 0 if result["done"] == result["total"] else 1
+
+
+def _workers(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected at least 1 worker")
+    return value
 
 
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         with signals_interrupt():        # kill -INT / -TERM stop the pair as Ctrl-C does
-            return _run(args) if args.command == "run" else _table(args)
+            return {"run": _run, "table": _table, "campaign": _campaign}[args.command](args)
     except (ConfigError, ValueError) as exc:
         print(f"mq-scenario: {exc}", file=sys.stderr)
         return 2

@@ -2,7 +2,8 @@
 
 Owns: the integral of |e| over a window for e linear between samples (the exact
 integral: the trapezoid rule on |e| with every interval that changes sign split
-at its zero), the peak |e| in that window, and angle wrapping to [-pi, pi).
+at its zero), the peak |e| in that window, angle wrapping to [-pi, pi), and the
+Wilson score interval of a success rate (campaign statistics).
 Units are the caller's (m -> m s, rad -> rad s); times in seconds.
 Must not: read files, print, or know where the samples came from.
 """
@@ -51,3 +52,14 @@ def iae_per_axis(t: np.ndarray, errors: np.ndarray, t0: float = -math.inf,
     for k, axis in enumerate(AXES):
         iae[axis], peak[axis] = integrate_abs(t, errors[:, k], t0, t1)
     return iae, peak
+
+
+def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float | None, float | None]:
+    """The Wilson score interval of a success rate (default 95 %); (None, None) for n = 0."""
+    if n == 0:
+        return None, None
+    p = successes / n
+    z2n = z * z / n
+    centre = (p + z2n / 2.0) / (1.0 + z2n)
+    half = z * math.sqrt(p * (1.0 - p) / n + z2n / (4.0 * n)) / (1.0 + z2n)
+    return max(0.0, centre - half), min(1.0, centre + half)

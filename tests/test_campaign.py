@@ -1,0 +1,184 @@
+"""Campaign files, their runs and statistics; resume after an interruption, Dask, UDP side by side."""
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from ground.campaign import apply_params, cell_stats, load_campaign, verdict
+from ground.campaign_run import CampaignOptions, load_records, run_campaign
+from ground.scenario import load_scenario
+from mqshared.metrics import wilson_interval
+from mqshared.strict_yaml import ConfigError
+
+SHORT = """
+name: short_camp
+mission:
+  takeoff: {alt_m: 1.5, climb_speed_m_s: 1.0, yaw_deg: 0.0}
+  waypoints:
+    - {north_m: 0.5, east_m: 0.0, alt_m: 1.5, speed_m_s: 0.5, hold_s: 0.5}
+  land: false
+duration_s: 2.5
+run_s: 3.0
+estimator: truth
+noise: false
+start_at_s: 0.5
+faults:
+  - {t_s: 1.5, motor: 4, loss: 0.3}
+  - {t_s: 2.0, motor: 1, loss: 0.2}
+"""
+GRID = """
+name: tiny
+scenarios: [short.yaml]
+grid:
+  seed: [1, 2]
+  loss_scale: [1.0, 4.0]
+  fault_time_s: [1.0, 2.0]
+success: {no_crash: true, max_error: {x: 0.4}}
+"""
+
+
+def write(tmp_path, campaign=GRID, scenario=SHORT):
+    (tmp_path / "short.yaml").write_text(scenario)
+    path = tmp_path / "c.yaml"
+    path.write_text(campaign)
+    return path
+
+
+def test_grid_is_the_product_with_stable_ids_and_cells_without_seed(tmp_path):
+    plan = load_campaign(write(tmp_path))
+    assert len(plan.runs) == 8 and len({r["run_id"] for r in plan.runs}) == 8
+    assert [r["run_id"] for r in load_campaign(tmp_path / "c.yaml").runs] == [r["run_id"] for r in plan.runs]
+    assert len({r["cell"] for r in plan.runs}) == 4
+    assert plan.runs[0]["cell"] == "loss_scale=1.0, fault_time_s=1.0"
+
+
+def test_params_shift_the_set_and_scale_its_losses_clipped(tmp_path):
+    write(tmp_path)
+    scn, _ = load_scenario(tmp_path / "short.yaml")
+    out = apply_params(scn, {"scenario": "short_camp", "seed": 5, "fault_time_s": 10.0, "loss_scale": 4.0})
+    assert [(f.t_s, f.motor, f.loss) for f in out.faults] == [(10.0, 4, 1.0), (10.5, 1, 0.8)]
+    assert out.seed == 5
+    sets = apply_params(scn, {"faults": [{"t_s": 3.0, "motor": 2, "loss": 0.5}], "controller": "pid"})
+    assert [(f.t_s, f.motor, f.loss) for f in sets.faults] == [(3.0, 2, 0.5)] and sets.controller == "pid"
+
+
+@pytest.mark.parametrize("text, needle", [
+    (GRID + "extra: 1\n", "extra: unknown key"),
+    (GRID.replace("  seed: [1, 2]", "  seeds: [1, 2]"), "grid.seeds: unknown key"),
+    (GRID + "random: {runs: 3}\n", "exactly one of grid and random"),
+    (GRID.replace("fault_time_s: [1.0, 2.0]", "controller: [at2fbc, magic]"), "grid.controller[1]: 'magic'"),
+    (GRID + "heatmap: [seed, wind]\n", "heatmap: 'wind' is not one of"),
+    (GRID.replace("short.yaml", "missing.yaml"), "missing.yaml"),
+])
+def test_bad_campaigns_name_file_and_key(tmp_path, text, needle):
+    with pytest.raises(ConfigError) as err:
+        load_campaign(write(tmp_path, text))
+    msg = str(err.value)
+    assert needle in msg and ("c.yaml" in msg or "missing.yaml" in msg), msg
+
+
+def test_random_draws_are_seeded(tmp_path):
+    text = ("name: r\nscenarios: [short.yaml]\nrandom:\n  runs: 5\n  seed: 3\n"
+            "  loss_scale: {low: 0.5, high: 1.0}\n  controller: [at2fbc, pid]\n")
+    a, b = load_campaign(write(tmp_path, text)), load_campaign(write(tmp_path, text))
+    assert [r["params"] for r in a.runs] == [r["params"] for r in b.runs]
+    assert all(0.5 <= r["params"]["loss_scale"] <= 1.0 for r in a.runs)
+    assert len({r["params"]["seed"] for r in a.runs}) == 5
+    assert {r["cell"] for r in a.runs} <= {"controller=at2fbc", "controller=pid"}
+    other = load_campaign(write(tmp_path, text.replace("seed: 3", "seed: 4")))
+    assert [r["params"] for r in other.runs] != [r["params"] for r in a.runs]
+
+
+def test_wilson_interval_and_cell_statistics():
+    assert wilson_interval(0, 0) == (None, None)
+    low, high = wilson_interval(5, 10)
+    assert low == pytest.approx(0.2366, abs=1e-4) and high == pytest.approx(0.7634, abs=1e-4)
+    axes = ("x", "y", "z", "phi", "theta", "psi")
+    recs = [{"passed": k < 3, "crashed": k == 3, "failure": None if k < 3 else "crash: tilt", "error": None,
+             "iae": {a: float(k) for a in axes}, "max_abs_error": {a: float(k) for a in axes}} for k in range(4)]
+    recs.append({"passed": False, "failure": "error: boom", "error": "boom"})
+    s = cell_stats(recs)
+    assert (s["n"], s["successes"], s["errors"], s["crashes"]) == (4, 3, 1, 1)
+    assert s["iae_median_x"] == 1.5 and s["iae_p95_y"] == pytest.approx(2.85)
+    assert s["top_failure"] in ("crash: tilt (1)", "error: boom (1)")
+
+
+def test_verdict_adds_the_campaign_criteria_to_the_scenario_expectations(tmp_path):
+    plan = load_campaign(write(tmp_path))
+    report = {"expectations": [{"name": "no_crash", "limit": True, "value": True, "passed": True}],
+              "iae": {"x": 1.0}, "max_abs_error": {"x": 0.5}, "crashed": False, "completed": True,
+              "crash_reason": ""}
+    passed, failure, checks = verdict(plan.campaign, report)
+    assert not passed and failure == "success.max_error.x" and len(checks) == 3
+
+
+def _campaign_cmd(path, out, *extra):
+    return [sys.executable, "-m", "ground.scenario_cli", "campaign", str(path), "--out", str(out), *extra]
+
+
+@pytest.mark.e2e
+@pytest.mark.timeout(240)
+def test_an_interrupted_campaign_loses_nothing_and_resumes_only_what_is_missing(tmp_path):
+    path = write(tmp_path)
+    out = tmp_path / "out"
+    runs = out / "runs.jsonl"
+    proc = subprocess.Popen(_campaign_cmd(path, out, "--workers", "1"), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline and (not runs.exists() or len(runs.read_text().splitlines()) < 3):
+        assert proc.poll() is None, proc.communicate()
+        time.sleep(0.05)
+    os.killpg(proc.pid, signal.SIGINT)                   # Ctrl-C: the whole process group
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert b"the same command runs the rest" in err
+    before = runs.read_text().splitlines()
+    assert 3 <= len(before) < 8
+    done = load_records(runs)
+    result = subprocess.run(_campaign_cmd(path, out, "--workers", "2"), capture_output=True, text=True,
+                            timeout=180)
+    assert result.returncode == 0, result.stderr
+    assert f"({8 - len(done)} now)" in result.stdout
+    after = runs.read_text().splitlines()
+    assert after[:len(before)] == before                 # nothing finished was run again or lost
+    final = load_records(runs)
+    assert len(final) == 8 and all(final[k] == v for k, v in done.items())
+    assert (out / "summary.csv").read_text().count("\n") == 5
+    md = (out / "summary.md").read_text()
+    assert "8 of 8 runs finished" in md
+    for rec in final.values():                            # tlogs only for the failed runs
+        kept = (out / "runs" / rec["run_id"] / "flight.tlog").exists()
+        assert kept == (not rec["passed"]), rec
+
+
+@pytest.mark.e2e
+@pytest.mark.timeout(240)
+def test_dask_local_cluster_gives_the_local_engines_results(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    plan = load_campaign(write(tmp_path, GRID.replace("seed: [1, 2]", "seed: [1]")
+                               .replace("fault_time_s: [1.0, 2.0]", "fault_time_s: [1.0]")))
+    local = run_campaign(plan, CampaignOptions(tmp_path / "local", workers=2), stream=open(os.devnull, "w"))
+    with distributed.LocalCluster(n_workers=2, processes=True, threads_per_worker=1,
+                                  dashboard_address=None) as cluster:
+        dask = run_campaign(plan, CampaignOptions(tmp_path / "dask", engine="dask",
+                                                  address=cluster.scheduler_address),
+                            stream=open(os.devnull, "w"))
+    assert local["done"] == dask["done"] == 2
+
+    def flight(rec):
+        return {k: rec[k] for k in ("params", "passed", "failure", "iae", "max_abs_error", "crashed", "completed")}
+    assert {k: flight(v) for k, v in local["records"].items()} == {k: flight(v) for k, v in dask["records"].items()}
+
+
+@pytest.mark.e2e
+@pytest.mark.timeout(240)
+def test_four_udp_pairs_at_once_never_clash(tmp_path):
+    plan = load_campaign(write(tmp_path, GRID.replace("fault_time_s: [1.0, 2.0]", "fault_time_s: [1.0]")))
+    result = run_campaign(plan, CampaignOptions(tmp_path / "out", workers=4, transport="udp"),
+                          stream=open(os.devnull, "w"))
+    errors = [r["error"] for r in result["records"].values() if r["error"]]
+    assert result["done"] == 4 and not errors, errors
