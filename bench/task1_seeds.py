@@ -1,141 +1,68 @@
-"""Benchmark (not a test): AT2FBC on the paper's Task 1 with real sensors, over noise seeds.
+"""Benchmark (not a test): AT2FBC on the paper's Task 1 over noise seeds, as a campaign.
 
-Flies what `mq-scenario run configs/scenarios/task1_rigid_ekf.yaml --seed N` flies,
-in ONE process and without sockets: the sim (sim.app.build_simulation, rigid plant,
-sensors on, the scenario's fault schedule) and the vehicle (autopilot.vehicle.Vehicle:
-estimator, commander + navigator on configs/missions/task1_rectangle.yaml, AT2FBC,
-allocator) exchange the same encoded HIL datagrams the lockstep link carries, through
-the harness's in-process lockstep (mqharness/lockstep.py). 1 kHz physics, 250 Hz control,
-mission autostart at 3 s sim time (the runner's start_at_s), faults at 3 + 15 s.
+A thin wrapper over ``mq-scenario campaign``: the runs are those of
+configs/scenarios/task1_<model>_<estimator>.yaml over the seeds (the campaign
+engine, in-process transport, every core), with the paper's Task 1 faults or none,
+Task 3's plant change, and AT2FBC gains from a file and/or single-field overrides
+(written to a gains file in the output directory, the scenario key ``gains``).
+IAE over the 30 s from the mission start, as every report computes it
+(ground/report.py with mqshared/metrics.py, from the tlog).
 
-IAE over the 30 s from the mission start, as ground/report.py defines it: x, y, z
-= the sim's true position (NED from the true start) minus the vehicle's reference,
-phi and theta against zero (Eq. 27), psi = truth minus reference yaw, wrapped;
-mqshared/metrics.py on the 4 ms HIL grid (the report samples the tlog instead, so the two
-differ in the third digit). Also the mean yaw error over the last 5 s
-(``psi_off``: the offset the faults leave) and the mission item in progress at its end.
+    python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|truth] [--model rigid|paper]
+        [--faults task1|none] [--plant-change none|task3] [--gains FILE] [--set NAME=VALUE ...]
+        [--workers N] [--out DIR]
 
-    python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|truth]
-        [--faults task1|none] [--plant-change task3] [--gains FILE] [--set NAME=VALUE ...]
-
-Seeds run two at a time (2 cores). LAST line: ``task1_worst_y_iae=<max over seeds>``.
+LAST line: ``task1_worst_y_iae=<max over seeds>``.
 """
 from __future__ import annotations
 
 import argparse
 import dataclasses
-import math
+import os
 import sys
-from concurrent.futures import ProcessPoolExecutor
+import tempfile
 from pathlib import Path
 
-import numpy as np
+import yaml
 
 from autopilot.control import load_gains
-from autopilot.settings import load_settings
-from autopilot.vehicle import Vehicle
-from mqharness.lockstep import LockstepPair
-from ground.missions_format import load_mission
-from mqshared.airframe import load_airframe
-from mqshared.metrics import iae_per_axis
+from ground.campaign import Campaign, Grid, plan_campaign
+from ground.campaign_run import CampaignOptions, run_campaign
+from ground.scenario import Expectations, FaultEvent, PlantChange
 from mqshared.names import AXES, TASK1_FAULTS
-from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
-from sim.config import load_sim_config
-from sim.faults import FaultEvent, FaultSchedule, PlantChange
 
 ROOT = Path(__file__).resolve().parents[1]
-MISSION = ROOT / "configs" / "missions" / "task1_rectangle.yaml"
-START_S = 3.0                       # ground/scenario.py start_at_s default
-DURATION_S = 30.0
 TASK3_CHANGES = ((10.0, 1.2, 1.2), (20.0, 1.0, 1.0))                   # task3_rigid_truth.yaml
-
-
-@dataclasses.dataclass(frozen=True)
-class Job:
-    seed: int = 1
-    estimator: str = "ekf"
-    faults: tuple = TASK1_FAULTS
-    plant_changes: tuple = ()
-    gains: str | None = None                  # a gains file, default configs/controllers/at2fbc.yaml
-    overrides: tuple = ()                     # (field, value) pairs on top of the file
-    model: str = "rigid"
-    noise: bool = True
-    duration_s: float = DURATION_S
-
-
-@dataclasses.dataclass(frozen=True)
-class Result:
-    seed: int
-    iae: dict
-    max_abs: dict
-    psi_off: float            # mean yaw error over the last 5 s of the window, rad
-    crashed: bool
-    item: str                 # MISSION_CURRENT seq / total at the end of the window
-
-
-def schedule(job: Job) -> FaultSchedule:
-    return FaultSchedule(
-        tuple(FaultEvent(START_S + t, m, b) for t, m, b in job.faults),
-        tuple(PlantChange(START_S + t, ms, js) for t, ms, js in job.plant_changes))
-
-
-def wire_items(items):
-    """The items as the vehicle stores them after an upload: MISSION_ITEM_INT carries
-    param1..4 and z as float32 (x, y are already integers), e.g. yaw 0.2 rad arrives
-    as 0.2000000030 rad; without this the flight differs from the pair's by millimetres."""
-    f32 = np.float32
-    return tuple(dataclasses.replace(it, param1=float(f32(it.param1)), param2=float(f32(it.param2)),
-                                     param3=float(f32(it.param3)), param4=float(f32(it.param4)),
-                                     z=float(f32(it.z))) for it in items)
-
-
-def fly(job: Job) -> Result:
-    """One scenario flight, in-process; see the module docstring."""
-    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME),
-                           model=job.model, schedule=schedule(job), seed=job.seed, noise=job.noise)
-    settings = load_settings("at2fbc", job.estimator, gains=job.gains, autostart_at_s=START_S)
-    if job.overrides:
-        gains = dataclasses.replace(settings.gains, **dict(job.overrides))
-        settings = dataclasses.replace(settings, gains=gains)
-    vehicle = Vehicle(settings)
-    if not vehicle.commander.set_mission(wire_items(load_mission(MISSION))).ok:
-        raise SystemExit("the vehicle refused the Task 1 mission")
-    pair = LockstepPair(sim, vehicle)
-    t_end = START_S + job.duration_s
-    rows = []
-    while sim.time_usec * 1e-6 <= t_end + 1e-9 and not sim.plant.crashed:
-        t = sim.time_usec * 1e-6
-        truth = sim.plant.truth()           # the state this period's datagram reports
-        pair.step(0.0)
-        out = vehicle._out
-        if t >= START_S - 1e-9 and out is not None and out.armed:
-            ref = out.reference
-            rows.append((t, *np.subtract(truth.p_W_m, ref.p_W_m), *truth.euler_rad[:2],
-                         math.remainder(truth.euler_rad[2] - ref.yaw_rad, 2.0 * math.pi)))
-    a = np.array(rows)
-    t = a[:, 0]
-    iae, max_abs = iae_per_axis(t, a[:, 1:])
-    last = t >= t[-1] - 5.0
-    out = vehicle._out
-    return Result(job.seed, iae, max_abs, float(np.mean(a[last, 6])), sim.plant.crashed,
-                  f"{out.mission_current}/{out.mission_total}")
 
 
 def _parse_value(text: str):
     try:
         v = float(text)
     except ValueError:
-        raise SystemExit(f"--set: {text!r} is not a number") from None
+        raise ValueError(f"--set: {text!r} is not a number") from None
     return int(v) if v.is_integer() and "." not in text and "e" not in text.lower() else v
 
 
-def table(results: list[Result]) -> str:
-    head = "| seed | " + " | ".join(AXES) + " | psi_off (rad) | max |x| | max |y| | result |"
-    lines = [head, "|---" * (len(AXES) + 5) + "|"]
-    for r in results:
-        state = "CRASHED" if r.crashed else f"item {r.item}"
-        lines.append(f"| {r.seed} | " + " | ".join(f"{r.iae[a]:.3f}" for a in AXES)
-                     + f" | {r.psi_off:+.4f} | {r.max_abs['x']:.2f} | {r.max_abs['y']:.2f} | {state} |")
+def gains_file(base: str | None, overrides: dict, out: Path) -> str | None:
+    """A gains file for the runs: ``base`` with ``overrides`` applied (None: the default file)."""
+    if not overrides:
+        return None if base is None else str(Path(base).resolve())
+    gains = dataclasses.replace(load_gains("at2fbc", base), **overrides)
+    path = out / "at2fbc_gains.yaml"
+    path.write_text(yaml.safe_dump(dataclasses.asdict(gains), sort_keys=False))
+    return str(path)
+
+
+def table(records: list[dict]) -> str:
+    head = "| seed | " + " | ".join(AXES) + " | max |x| | max |y| | result |"
+    lines = [head, "|---" * (len(AXES) + 4) + "|"]
+    for r in records:
+        state = "ERROR" if r["error"] else "CRASHED" if r["crashed"] else \
+            ("completed" if r["completed"] else "not completed")
+        vals = " | ".join(f"{r['iae'][a]:.3f}" for a in AXES) if not r["error"] else " | ".join("-" * len(AXES))
+        lines.append(f"| {r['params']['seed']} | {vals} | {r['max_abs_error']['x']:.2f} | "
+                     f"{r['max_abs_error']['y']:.2f} | {state} |" if not r["error"] else
+                     f"| {r['params']['seed']} | {vals} | - | - | {state}: {r['error']} |")
     return "\n".join(lines)
 
 
@@ -149,32 +76,45 @@ def main(argv=None) -> int:
     ap.add_argument("--gains", help="AT2FBC gains file (default configs/controllers/at2fbc.yaml)")
     ap.add_argument("--set", action="append", default=[], metavar="NAME=VALUE",
                     help="override one AT2FBC gain field (repeatable)")
-    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--workers", type=int, default=None, help="parallel runs (default: the core count)")
+    ap.add_argument("--out", help="campaign directory (default: a new temporary one)")
     args = ap.parse_args(argv)
+    out = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="task1_seeds_"))
+    out.mkdir(parents=True, exist_ok=True)
     try:
-        seeds = [int(s) for s in args.seeds.split(",") if s]
-        overrides = tuple((k, _parse_value(v)) for k, _, v in (s.partition("=") for s in args.set))
+        seeds = tuple(int(s) for s in args.seeds.split(",") if s)
+        overrides = dict((k, _parse_value(v)) for k, _, v in (s.partition("=") for s in args.set))
         fields = {f.name for f in dataclasses.fields(load_gains("at2fbc", args.gains))}
-        unknown = [k for k, _ in overrides if k not in fields]
+        unknown = [k for k in overrides if k not in fields]
         if unknown:
             raise ValueError(f"--set: unknown AT2FBC gain {unknown[0]!r}")
+        gains = gains_file(args.gains, overrides, out)
     except ValueError as exc:
         print(f"task1_seeds: {exc}", file=sys.stderr)
         return 2
-    noise = args.estimator == "ekf"
-    jobs = [Job(seed, args.estimator, TASK1_FAULTS if args.faults == "task1" else (),
-                TASK3_CHANGES if args.plant_change == "task3" else (), args.gains, overrides,
-                args.model, noise) for seed in seeds]
-    with ProcessPoolExecutor(max(1, args.jobs)) as pool:
-        results = list(pool.map(fly, jobs))
+    faults = tuple(FaultEvent(t, m, b) for t, m, b in TASK1_FAULTS) if args.faults == "task1" else ()
+    changes = tuple(PlantChange(t, ms, js) for t, ms, js in TASK3_CHANGES) if args.plant_change == "task3" else ()
+    scenario = ROOT / "configs" / "scenarios" / f"task1_{args.model}_{args.estimator}.yaml"
+    campaign = Campaign(name="task1_seeds", scenarios=(str(scenario),),
+                        grid=Grid(seed=seeds, controller=("at2fbc",), gains=(gains,) if gains else (),
+                                  faults=(faults,), plant_changes=(changes,)),
+                        success=Expectations(no_crash=True, mission_completed=True),
+                        scenario_expectations=False)
+    result = run_campaign(plan_campaign(campaign, ROOT), CampaignOptions(out, args.workers),
+                          stream=open(os.devnull, "w"))
+    records = sorted(result["records"].values(), key=lambda r: r["params"]["seed"])
     print(f"AT2FBC, Task 1 path, faults {args.faults}, plant change {args.plant_change}, "
-          f"{args.model} plant, {args.estimator}; IAE over {DURATION_S:g} s from the mission start"
-          + (f"; overrides {dict(overrides)}" if overrides else ""))
-    print(table(results))
-    worst = {a: max(r.iae[a] for r in results) for a in AXES}
+          f"{args.model} plant, {args.estimator}; IAE over 30 s from the mission start"
+          + (f"; overrides {overrides}" if overrides else "") + f"; campaign in {out}")
+    print(table(records))
+    flown = [r for r in records if not r["error"]]
+    if not flown:
+        print("task1_seeds: no run flew", file=sys.stderr)
+        return 1
+    worst = {a: max(r["iae"][a] for r in flown) for a in AXES}
     print("worst: " + " ".join(f"{a} {worst[a]:.3f}" for a in AXES))
     print(f"task1_worst_y_iae={worst['y']:.3f}")
-    return 0
+    return 0 if len(flown) == len(records) else 1
 
 
 if __name__ == "__main__":

@@ -42,7 +42,8 @@ class Grid:
     loss_scale: tuple[float, ...] = field(default=(), metadata={"min": 0.0})   # every loss x this, clipped
     fault_time_s: tuple[float, ...] = field(default=(), metadata={"min": 0.0})  # the set's first fault then
     controller: tuple[Controller, ...] = ()
-    estimator: tuple[Literal["ekf", "truth"], ...] = ()
+    gains: tuple[str, ...] = ()                                # gains files (controller variants), relative
+    estimator: tuple[Literal["ekf", "truth"], ...] = ()        # to the campaign file
     model: tuple[Literal["rigid", "paper"], ...] = ()
     faults: tuple[tuple[FaultEvent, ...], ...] = ()            # fault sets (each replaces the scenario's)
     plant_changes: tuple[tuple[PlantChange, ...], ...] = ()
@@ -82,8 +83,8 @@ class Campaign:
     source: str = ""
 
 
-GRID_AXES = ("scenario", "seed", "loss_scale", "fault_time_s", "controller", "estimator", "model", "faults",
-             "plant_changes")
+GRID_AXES = ("scenario", "seed", "loss_scale", "fault_time_s", "controller", "gains", "estimator", "model",
+             "faults", "plant_changes")
 
 
 @dataclass(frozen=True)
@@ -92,19 +93,25 @@ class Plan:
     scenarios: dict                 # name -> (Scenario, items)
     runs: tuple[dict, ...]          # {run_id, cell, params}
     axes: tuple[str, ...]           # the params that vary (cells: all but seed and draw)
+    base_dir: Path                  # where relative paths in params (gains) start
 
 
 def load_campaign(path: str | Path) -> Plan:
     """The campaign in ``path`` expanded into runs; ConfigError (one line) for bad input."""
     path = Path(path)
-    c = replace(load_file(path, Campaign), source=str(path))
+    return plan_campaign(replace(load_file(path, Campaign), source=str(path)), path.parent)
+
+
+def plan_campaign(c: Campaign, base_dir: Path) -> Plan:
+    """``c`` expanded into runs, its scenario files resolved against ``base_dir``."""
+    path = c.source or "<campaign>"
     if (c.grid is None) == (c.random is None):
         raise ConfigError(f"{path}: give exactly one of grid and random")
     if not c.scenarios:
         raise ConfigError(f"{path}: scenarios: name at least one scenario file")
     scenarios = {}
     for rel in c.scenarios:
-        scn, items = load_scenario(path.parent / rel)
+        scn, items = load_scenario(Path(base_dir) / rel)
         if scn.name in scenarios:
             raise ConfigError(f"{path}: scenarios: two scenarios are named {scn.name!r}")
         scenarios[scn.name] = (scn, items)
@@ -116,9 +123,12 @@ def load_campaign(path: str | Path) -> Plan:
             raise ConfigError(f"{path}: heatmap: {bad[0]!r} is not one of {', '.join(GRID_AXES)}")
     for scn, _ in scenarios.values():
         _check_fault_sets(path, c, scn)
+    for gains in (c.grid.gains if c.grid is not None else ()):
+        if not (Path(base_dir) / gains).is_file():
+            raise ConfigError(f"{path}: grid.gains: {gains}: file not found (relative to the campaign file)")
     cell_axes = [a for a in varying if a not in ("seed", "draw") and not _continuous(c, a)]
     runs = tuple({**r, "cell": cell_label(r["params"], cell_axes)} for r in runs)
-    return Plan(c, scenarios, runs, varying)
+    return Plan(c, scenarios, runs, varying, Path(base_dir))
 
 
 def _key(value):
@@ -129,7 +139,7 @@ def _continuous(c: Campaign, axis: str) -> bool:
     return c.random is not None and axis in ("loss_scale", "fault_time_s")
 
 
-def _check_fault_sets(path: Path, c: Campaign, scn: Scenario) -> None:
+def _check_fault_sets(path, c: Campaign, scn: Scenario) -> None:
     axes = c.grid if c.grid is not None else c.random
     has_faults = bool(scn.faults) or bool(axes.faults)
     scaled = (c.grid.loss_scale if c.grid is not None else c.random.loss_scale)
@@ -139,12 +149,12 @@ def _check_fault_sets(path: Path, c: Campaign, scn: Scenario) -> None:
                           "and the campaign gives no fault sets")
 
 
-def fault_set_label(faults) -> str:
-    """e.g. 'm1=0.95 m2=0.95 m5=0.5 @15' (motor = loss, at the set's first time)."""
+def fault_set_label(faults, timed: bool = True) -> str:
+    """e.g. 'm1=0.95 m2=0.95 m5=0.5 @15' (motor = loss, at the set's first time unless not ``timed``)."""
     if not faults:
         return "none"
     t0 = min(f["t_s"] for f in faults)
-    return " ".join(f"m{f['motor']}={f['loss']:g}" for f in faults) + f" @{t0:g}"
+    return " ".join(f"m{f['motor']}={f['loss']:g}" for f in faults) + (f" @{t0:g}" if timed else "")
 
 
 def plant_label(changes) -> str:
@@ -205,16 +215,17 @@ def cell_label(params: dict, axes) -> str:
     parts = []
     for a in axes:
         v = params.get(a)
-        if a == "faults":
-            v = fault_set_label(v or [])
+        if a == "faults":             # with fault_time_s given, the set's own time is not the one flown
+            v = fault_set_label(v or [], timed="fault_time_s" not in params)
         elif a == "plant_changes":
             v = plant_label(v or [])
         parts.append(f"{a}={v}")
     return ", ".join(parts) or "all"
 
 
-def apply_params(scn: Scenario, params: dict) -> Scenario:
-    """The base scenario with one run's params: fault set, then time shift, then loss scale."""
+def apply_params(scn: Scenario, params: dict, base_dir: Path = Path(".")) -> Scenario:
+    """The base scenario with one run's params: fault set, then time shift, then loss scale;
+    a gains file is relative to ``base_dir`` (the campaign file's)."""
     faults = scn.faults
     if "faults" in params:
         faults = tuple(FaultEvent(**f) for f in params["faults"])
@@ -227,6 +238,8 @@ def apply_params(scn: Scenario, params: dict) -> Scenario:
     if "plant_changes" in params:
         changes = tuple(PlantChange(**x) for x in params["plant_changes"])
     chosen = {k: params[k] for k in ("seed", "controller", "estimator", "model") if k in params}
+    if "gains" in params:
+        chosen["gains"] = str((Path(base_dir) / params["gains"]).resolve())
     return replace(scn, faults=faults, plant_changes=changes, **chosen)
 
 

@@ -67,7 +67,7 @@ def run_one(job: dict) -> dict:
     rec = {"run_id": job["run_id"], "cell": job["cell"], "params": job["params"], "error": None}
     try:
         base, items = load_scenario(job["scenario_file"])
-        scn = apply_params(base, job["params"])
+        scn = apply_params(base, job["params"], Path(job["base_dir"]))
         report = run_scenario(scn, items, RunOptions(out, figures=False, transport=job["transport"]))
     except (GroundError, ValueError, ConfigError, OSError) as exc:
         rec.update(passed=False, failure=f"error: {exc}", error=str(exc), wall_s=round(time.monotonic() - t0, 3),
@@ -169,7 +169,8 @@ def run_campaign(plan: Plan, opts: CampaignOptions, stream=None) -> dict:
 
 def _job(plan: Plan, run: dict, opts: CampaignOptions) -> dict:
     scn, _ = plan.scenarios[run["params"]["scenario"]]
-    return {**run, "scenario_file": scn.source, "campaign": plan.campaign, "out_dir": str(opts.out_dir),
+    return {**run, "scenario_file": scn.source, "campaign": plan.campaign, "base_dir": str(plan.base_dir),
+            "out_dir": str(opts.out_dir),
             "transport": opts.transport, "keep_logs": opts.keep_logs}
 
 
@@ -273,7 +274,7 @@ def heatmap_axes(plan: Plan) -> tuple[str, str] | None:
 
 def _axis_value(params: dict, axis: str):
     v = params.get(axis)
-    return cell_label({axis: v}, [axis]).split("=", 1)[1] if axis in ("faults", "plant_changes") else v
+    return cell_label(params, [axis]).split("=", 1)[1] if axis in ("faults", "plant_changes") else v
 
 
 def write_figures(plan: Plan, records: dict, out: Path) -> list[Path]:

@@ -77,6 +77,7 @@ class Scenario:
     description: str = ""
     run_s: float | None = field(default=None, metadata={"min": 0.1})   # flight length; default duration + 10 s
     controller: str = "at2fbc"
+    gains: str | None = None            # the controller's gains file (relative to the scenario); default its own
     estimator: Literal["ekf", "truth"] = "ekf"
     model: Literal["rigid", "paper"] = "rigid"
     noise: bool = True
@@ -108,6 +109,11 @@ def load_scenario(path: str | Path) -> tuple[Scenario, tuple[MissionItem, ...]]:
         items = items_from_plan(build(MissionPlan, scn.mission, source=str(path), prefix="mission"))
     else:
         raise ConfigError(f"{path}: mission: expected a file name or a mission plan mapping")
+    if scn.gains is not None:
+        gains = (path.parent / scn.gains).resolve()
+        if not gains.is_file():
+            raise ConfigError(f"{path}: gains: {gains}: file not found")
+        scn = replace(scn, gains=str(gains))
     return replace(scn, source=str(path)), items
 
 

@@ -2,13 +2,14 @@
 
   mq-scenario run FILE [--out DIR] [--controller NAME] [--estimator NAME] [--speedup X] [--seed N]
                         [--transport udp|inprocess]
-  mq-scenario table FILES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR]
+  mq-scenario table FILES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR] [--workers N]
+                        [--transport inprocess|udp]
   mq-scenario campaign FILE --out DIR [--workers N] [--engine local|dask] [--address ADDR]
                         [--transport inprocess|udp] [--keep-logs]
 
 ``run`` exits 0 when every expectation holds, 1 when one fails (or the run
 itself fails), 2 for bad input. ``table`` runs each scenario with each
-controller and prints a Table-3-style markdown table with the paper's published
+controller (a campaign over controllers, resumable like one) and prints a Table-3-style markdown table with the paper's published
 values beside ours (and writes DIR/table.json and DIR/table.md). ``campaign``
 runs a campaign file (configs/campaigns/README.md; ground/campaign_run.py) and
 exits 0 when it finished, whatever its success rate; an interrupted one resumes
@@ -93,34 +94,43 @@ def table_markdown(rows: list[dict], controllers: list[str]) -> str:
 
 
 def _table(args) -> int:
+    """A campaign over controllers (ground/campaign_run.py), printed as a Table-3-style table."""
+    from ground.campaign import Campaign, Grid, plan_campaign
+    from ground.campaign_run import CampaignOptions, run_campaign
+    from ground.scenario import Expectations
+
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     bad = [c for c in controllers if c not in CONTROLLERS]
     if not controllers:
         raise ValueError("--controllers: name at least one controller")
     if bad:
         raise ValueError(f"--controllers: unknown {', '.join(bad)} (expected some of {', '.join(CONTROLLERS)})")
-    loaded = [load_scenario(f) for f in args.files]        # all bad input is found before any flight
+    # Judged by each scenario's own expectations only; all bad input is found before any flight.
+    campaign = Campaign(name="table", scenarios=tuple(str(Path(f).resolve()) for f in args.files),
+                        grid=Grid(controller=tuple(dict.fromkeys(controllers))),
+                        success=Expectations(no_crash=False))
+    plan = plan_campaign(campaign, Path.cwd())
     out = Path(args.out)
+    result = run_campaign(plan, CampaignOptions(out, args.workers, transport=args.transport))
     rows, failed = [], False
-    for scn, items in loaded:
-        for c in controllers:
-            print(f"flying {scn.name} with {c} ...", flush=True)
-            try:
-                r = run_scenario(scn, items, RunOptions(out / scn.name / c, controller=c, figures=False))
-            except GroundError as exc:          # one failed run must not lose the others
-                print(f"mq-scenario: {exc}", file=sys.stderr)
-                failed = True
-                continue
-            paper = getattr(scn.paper, c, None)
-            r["paper"] = {a: getattr(paper, a) for a in AXES} if paper is not None else {}
-            rows.append(r)
-            failed |= not r["passed"]
+    for run in plan.runs:
+        params, rec = run["params"], result["records"].get(run["run_id"])
+        if rec is None or rec["error"] is not None:      # one failed run must not lose the others
+            print(f"mq-scenario: {params['scenario']} with {params['controller']}: "
+                  f"{rec['error'] if rec else 'not run'}", file=sys.stderr)
+            failed = True
+            continue
+        scn, _ = plan.scenarios[params["scenario"]]
+        paper = getattr(scn.paper, params["controller"], None)
+        rows.append({**rec, "scenario": params["scenario"], "controller": params["controller"],
+                     "paper": {a: getattr(paper, a) for a in AXES} if paper is not None else {}})
+        failed |= not rec["passed"]
     md = table_markdown(rows, controllers)
-    out.mkdir(parents=True, exist_ok=True)
     (out / "table.md").write_text(md)
     (out / "table.json").write_text(json.dumps(rows, indent=2) + "\n")
     print(md)
-    print(f"table: {out / 'table.md'}, {out / 'table.json'}")
+    print(f"table: {out / 'table.md'}, {out / 'table.json'} (runs already in {out / 'runs.jsonl'} are "
+          "not flown again: a new --out flies them afresh)")
     return 1 if failed else 0
 
 
@@ -162,6 +172,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("files", nargs="+")
     t.add_argument("--controllers", default=",".join(CONTROLLERS))
     t.add_argument("--out", default="runs/table")
+    t.add_argument("--workers", type=_workers, help="parallel runs (default: the core count)")
+    t.add_argument("--transport", choices=TRANSPORTS, default="inprocess")
     c = sub.add_parser("campaign", help="run a campaign file: a grid or random draws of scenario runs")
     c.add_argument("file")
     c.add_argument("--out", required=True, help="output directory (runs.jsonl, summary.md, ...); resumes")

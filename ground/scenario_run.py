@@ -133,7 +133,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
         conn = Connection(f"udpin:{LOOPBACK}:0", tlog=tlog)
         vehicle_args = ["--gcs", f"{LOOPBACK}:{conn.local_port}", "--gcs-listen", f"{LOOPBACK}:0",
                         "--controller", controller, "--estimator", estimator, "--autostart-at",
-                        repr(scn.start_at_s)]
+                        repr(scn.start_at_s)] + (["--gains", scn.gains] if scn.gains else [])
         if opts.transport == "inprocess":
             # One program hosts both; it holds the flight until the start line, serving the upload.
             ap = sim = _Child("harness", [py, "-m", "mqharness.run", *vehicle_args, "--sim", *sim_args], out,
@@ -242,7 +242,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     checks = judge(scn.expectations, result["iae"], result["max_abs_error"], crashed, completed)
     report = {
         "scenario": scn.name, "description": scn.description, "source": scn.source,
-        "controller": controller, "estimator": estimator, "model": scn.model, "seed": seed,
+        "controller": controller, "gains": scn.gains, "estimator": estimator, "model": scn.model, "seed": seed,
         "noise": scn.noise, "duration_s": scn.duration_s, "mission_start_s": t0,
         "window_s": [result["t0_s"], result["t0_s"] + result["duration_s"]],
         "iae": result["iae"], "max_abs_error": result["max_abs_error"], "units": result["units"],

@@ -182,3 +182,17 @@ def test_four_udp_pairs_at_once_never_clash(tmp_path):
                           stream=open(os.devnull, "w"))
     errors = [r["error"] for r in result["records"].values() if r["error"]]
     assert result["done"] == 4 and not errors, errors
+
+
+@pytest.mark.e2e
+@pytest.mark.timeout(240)
+def test_table_is_a_campaign_over_controllers(tmp_path, capsys):
+    from ground.scenario_cli import main
+    write(tmp_path)
+    out = tmp_path / "table"
+    assert main(["table", str(tmp_path / "short.yaml"), "--controllers", "at2fbc,pid", "--out", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "| State | at2fbc (ours) | at2fbc (paper) | pid (ours) | pid (paper) |" in text
+    rows = json.loads((out / "table.json").read_text())
+    assert [r["controller"] for r in rows] == ["at2fbc", "pid"] and all(r["iae"]["x"] > 0 for r in rows)
+    assert len(load_records(out / "runs.jsonl")) == 2
