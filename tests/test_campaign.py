@@ -120,9 +120,23 @@ def _campaign_cmd(path, out, *extra):
     return [sys.executable, "-m", "ground.scenario_cli", "campaign", str(path), "--out", str(out), *extra]
 
 
+def _children(pid: int) -> list[int]:
+    out = []
+    for stat in os.listdir("/proc"):
+        if stat.isdigit():
+            try:
+                fields = open(f"/proc/{stat}/stat").read().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[1]) == pid and b"resource_tracker" not in open(f"/proc/{stat}/cmdline", "rb").read():
+                out.append(int(stat))
+    return out
+
+
 @pytest.mark.e2e
 @pytest.mark.timeout(240)
-def test_an_interrupted_campaign_loses_nothing_and_resumes_only_what_is_missing(tmp_path):
+@pytest.mark.parametrize("how", ["ctrl-c", "killed worker"])
+def test_an_interrupted_campaign_loses_nothing_and_resumes_only_what_is_missing(tmp_path, how):
     path = write(tmp_path)
     out = tmp_path / "out"
     runs = out / "runs.jsonl"
@@ -132,10 +146,16 @@ def test_an_interrupted_campaign_loses_nothing_and_resumes_only_what_is_missing(
     while time.monotonic() < deadline and (not runs.exists() or len(runs.read_text().splitlines()) < 3):
         assert proc.poll() is None, proc.communicate()
         time.sleep(0.05)
-    os.killpg(proc.pid, signal.SIGINT)                   # Ctrl-C: the whole process group
+    if how == "ctrl-c":
+        os.killpg(proc.pid, signal.SIGINT)               # Ctrl-C: the whole process group
+    else:
+        workers = _children(proc.pid)                    # the pool's one worker process
+        assert workers
+        for pid in workers:
+            os.kill(pid, signal.SIGKILL)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130, err
-    assert b"the same command runs the rest" in err
+    assert proc.returncode == (130 if how == "ctrl-c" else 1), err
+    assert (b"the same command runs the rest" if how == "ctrl-c" else b"run the same command again") in err
     before = runs.read_text().splitlines()
     assert 3 <= len(before) < 8
     done = load_records(runs)
