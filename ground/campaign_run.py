@@ -325,7 +325,12 @@ def write_figures(plan: Plan, records: dict, out: Path) -> list[Path]:
         for ax, a in zip(grid.flat, AXES):
             good = [r["iae"][a] for r in flown if r["passed"]]
             bad = [r["iae"][a] for r in flown if not r["passed"]]
-            ax.hist([good, bad], bins=20, stacked=True, color=["tab:green", "tab:red"],
+            values = good + bad
+            bins = 20
+            if min(values) > 0.0 and max(values) > 20.0 * min(values):     # heavy tails: log bins
+                bins = np.geomspace(min(values), max(values), 21)
+                ax.set_xscale("log")
+            ax.hist([good, bad], bins=bins, stacked=True, color=["tab:green", "tab:red"],
                     label=[f"succeeded ({len(good)})", f"failed ({len(bad)})"])
             ax.set_title(f"IAE {a} ({UNITS[a]})", fontsize=9)
             ax.set_ylabel("runs", fontsize=8)
