@@ -216,3 +216,30 @@ def test_table_is_a_campaign_over_controllers(tmp_path, capsys):
     rows = json.loads((out / "table.json").read_text())
     assert [r["controller"] for r in rows] == ["at2fbc", "pid"] and all(r["iae"]["x"] > 0 for r in rows)
     assert len(load_records(out / "runs.jsonl")) == 2
+
+
+class _Stream:
+    def __init__(self, tty):
+        self.tty, self.text = tty, ""
+
+    def isatty(self):
+        return self.tty
+
+    def write(self, s):
+        self.text += s
+
+    def flush(self):
+        pass
+
+
+@pytest.mark.parametrize("tty", [False, True])
+def test_progress_is_one_line_per_update_unless_a_terminal(tty):
+    from ground.campaign_run import Progress
+    stream = _Stream(tty)
+    p = Progress("c", total=4, done=1, failed=0, stream=stream)
+    p.update()
+    p.update({"passed": False})
+    p.close()
+    lines = [line for line in stream.text.split("\n") if line]
+    assert "campaign c: 2/4 done, 1 failed" in stream.text and "ETA" in stream.text
+    assert len(lines) == (1 if tty else 2) and (stream.text.count("\r") == (2 if tty else 0))
