@@ -22,14 +22,16 @@ class _Parser(argparse.ArgumentParser):
         raise ValueError(f"{message} (see {self.prog} --help)")
 
 
-def _parser() -> argparse.ArgumentParser:
+def parser() -> argparse.ArgumentParser:
+    """The vehicle's options (also the in-process harness's, mqharness/run.py)."""
     p = _Parser(prog="mq-autopilot", description=(
         "The modified-quadrotor autopilot: flies the sim over the HIL link in lockstep and "
         "serves MAVLink ground tools."))
     p.add_argument("--hil", default=f"{LOOPBACK}:{HIL_PORT}", help="the sim's HIL address (HOST:PORT)")
     p.add_argument("--gcs", default=f"{LOOPBACK}:{GCS_PORT}", help="where telemetry goes (HOST:PORT)")
     p.add_argument("--gcs-listen", default=f"{LOOPBACK}:{AUTOPILOT_GCS_PORT}",
-                   help="where ground tools reach the vehicle (HOST:PORT)")
+                   help="where ground tools reach the vehicle (HOST:PORT; port 0: any free one, "
+                        "ground tools learn it from the telemetry's source)")
     p.add_argument("--controller", default="at2fbc", choices=CONTROLLERS)
     p.add_argument("--estimator", default=DEFAULT_ESTIMATOR, choices=ESTIMATORS)
     p.add_argument("--rate", type=float, default=250.0, help="control rate in sim Hz (default 250)")
@@ -42,6 +44,15 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def settings_from_args(args):
+    """VehicleSettings for parsed options (ConfigError / ValueError for bad input)."""
+    from autopilot.settings import load_settings
+
+    return load_settings(args.controller, args.estimator, airframe=args.airframe, gains=args.gains,
+                         flight=args.flight, estimator_config=args.estimator_config,
+                         rate_hz=args.rate, autostart_at_s=args.autostart_at)
+
+
 def main(argv: list[str] | None = None) -> int:
     try:
         return _main(argv)
@@ -52,14 +63,12 @@ def main(argv: list[str] | None = None) -> int:
 
 def _main(argv: list[str] | None) -> int:
     try:
-        args = _parser().parse_args(argv)
+        args = parser().parse_args(argv)
         from autopilot.app import run
-        from autopilot.settings import load_settings
 
-        settings = load_settings(args.controller, args.estimator, airframe=args.airframe, gains=args.gains,
-                                 flight=args.flight, estimator_config=args.estimator_config,
-                                 rate_hz=args.rate, autostart_at_s=args.autostart_at)
-        hil, gcs, listen = (parse_endpoint(x) for x in (args.hil, args.gcs, args.gcs_listen))
+        settings = settings_from_args(args)
+        hil, gcs = parse_endpoint(args.hil), parse_endpoint(args.gcs)
+        listen = parse_endpoint(args.gcs_listen, listen=True)
     except (ConfigError, ValueError) as exc:
         print(f"mq-autopilot: {exc}", file=sys.stderr)
         return 2

@@ -16,10 +16,9 @@ from pathlib import Path
 from typing import Any, Literal
 
 from ground.missions_format import MissionItem, MissionPlan, items_from_plan, load_mission
-from ground.report import AXES
+from mqshared.names import AXES, CONTROLLERS
 from mqshared.strict_yaml import ConfigError, build, load_file
 
-CONTROLLERS = ("at2fbc", "gfdtsmc", "ibsmc", "bc", "pid")
 _TIME = {"min": 0.0, "max": 1e5}     # s of sim time: a day is more than any scenario flies
 
 
@@ -80,6 +79,7 @@ class Scenario:
     description: str = ""
     run_s: float | None = field(default=None, metadata={**_TIME, "min": 0.1})   # flight length; default duration + 10 s
     controller: str = "at2fbc"
+    gains: str | None = None            # the controller's gains file (relative to the scenario); default its own
     estimator: Literal["ekf", "truth"] = "ekf"
     model: Literal["rigid", "paper"] = "rigid"
     noise: bool = True
@@ -111,6 +111,11 @@ def load_scenario(path: str | Path) -> tuple[Scenario, tuple[MissionItem, ...]]:
         items = items_from_plan(build(MissionPlan, scn.mission, source=str(path), prefix="mission"))
     else:
         raise ConfigError(f"{path}: mission: expected a file name or a mission plan mapping")
+    if scn.gains is not None:
+        gains = (path.parent / scn.gains).resolve()
+        if not gains.is_file():
+            raise ConfigError(f"{path}: gains: {gains}: file not found")
+        scn = replace(scn, gains=str(gains))
     return replace(scn, source=str(path)), items
 
 

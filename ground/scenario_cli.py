@@ -1,7 +1,11 @@
 """mq-scenario: fly scripted fault-injection scenarios and judge them (console script).
 
   mq-scenario run FILE|NAME [--out DIR] [--controller NAME] [--estimator NAME] [--speedup X] [--seed N]
-  mq-scenario table FILES|NAMES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR]
+                        [--transport udp|inprocess] [--view]
+  mq-scenario table FILES|NAMES... [--controllers at2fbc,gfdtsmc,ibsmc,bc,pid] [--out DIR] [--workers N]
+                        [--transport inprocess|udp]
+  mq-scenario campaign FILE --out DIR [--workers N] [--engine local|dask] [--address ADDR]
+                        [--transport inprocess|udp] [--keep-logs]
   mq-scenario list
 
 A scenario is a file path or the name of a bundled one (``mq-scenario list``;
@@ -9,8 +13,11 @@ configs/scenarios/ in the checkout, package data in a wheel), from any directory
 
 ``run`` exits 0 when every expectation holds, 1 when one fails (or the run
 itself fails), 2 for bad input. ``table`` runs each scenario with each
-controller and prints a Table-3-style markdown table with the paper's published
-values beside ours (and writes DIR/table.json and DIR/table.md).
+controller (a campaign over controllers, resumable like one) and prints a
+Table-3-style markdown table with the paper's published values beside ours (and writes DIR/table.json and DIR/table.md). ``campaign``
+runs a campaign file (configs/campaigns/README.md; ground/campaign_run.py) and
+exits 0 when it finished, whatever its success rate; an interrupted one resumes
+when the same command is given again.
 """
 from __future__ import annotations
 
@@ -22,10 +29,10 @@ from pathlib import Path
 
 from ground.errors import GroundError
 from ground.interrupts import signals_interrupt
-from ground.report import AXES, UNITS
-from ground.scenario import CONTROLLERS, load_scenario
-from ground.scenario_run import RunOptions, run_scenario
+from ground.scenario import load_scenario
+from ground.scenario_run import TRANSPORTS, RunOptions, run_scenario
 from ground.view import start_view
+from mqshared.names import AXES, CONTROLLERS, UNITS
 from mqshared.resources import bundled_scenarios, scenario_path
 from mqshared.strict_yaml import ConfigError
 
@@ -64,7 +71,7 @@ def _run(args) -> int:
     view = start_view("mq-scenario") if args.view else None      # mq-view's page on this run's vehicle
     try:
         report = run_scenario(scn, items, RunOptions(out, args.controller, args.estimator, args.speedup, args.seed,
-                                                     figures=not args.no_figures,
+                                                     figures=not args.no_figures, transport=args.transport,
                                                      gcs_listen_port=view.vehicle_port if view else None))
     finally:
         if view is not None:
@@ -98,34 +105,43 @@ def table_markdown(rows: list[dict], controllers: list[str]) -> str:
 
 
 def _table(args) -> int:
+    """A campaign over controllers (ground/campaign_run.py), printed as a Table-3-style table."""
+    from ground.campaign import Campaign, Grid, plan_campaign
+    from ground.campaign_run import CampaignOptions, run_campaign
+    from ground.scenario import Expectations
+
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
     bad = [c for c in controllers if c not in CONTROLLERS]
     if not controllers:
         raise ValueError("--controllers: name at least one controller")
     if bad:
         raise ValueError(f"--controllers: unknown {', '.join(bad)} (expected some of {', '.join(CONTROLLERS)})")
-    loaded = [load_scenario(scenario_path(f)) for f in args.files]        # all bad input is found before any flight
+    # Judged by each scenario's own expectations only; all bad input is found before any flight.
+    campaign = Campaign(name="table", scenarios=tuple(str(scenario_path(f).resolve()) for f in args.files),
+                        grid=Grid(controller=tuple(dict.fromkeys(controllers))),
+                        success=Expectations(no_crash=False))
+    plan = plan_campaign(campaign, Path.cwd())
     out = Path(args.out)
+    result = run_campaign(plan, CampaignOptions(out, args.workers, transport=args.transport))
     rows, failed = [], False
-    for scn, items in loaded:
-        for c in controllers:
-            print(f"flying {scn.name} with {c} ...", flush=True)
-            try:
-                r = run_scenario(scn, items, RunOptions(out / scn.name / c, controller=c, figures=False))
-            except GroundError as exc:          # one failed run must not lose the others
-                print(f"mq-scenario: {exc}", file=sys.stderr)
-                failed = True
-                continue
-            paper = getattr(scn.paper, c, None)
-            r["paper"] = {a: getattr(paper, a) for a in AXES} if paper is not None else {}
-            rows.append(r)
-            failed |= not r["passed"]
+    for run in plan.runs:
+        params, rec = run["params"], result["records"].get(run["run_id"])
+        if rec is None or rec["error"] is not None:      # one failed run must not lose the others
+            print(f"mq-scenario: {params['scenario']} with {params['controller']}: "
+                  f"{rec['error'] if rec else 'not run'}", file=sys.stderr)
+            failed = True
+            continue
+        scn, _ = plan.scenarios[params["scenario"]]
+        paper = getattr(scn.paper, params["controller"], None)
+        rows.append({**rec, "scenario": params["scenario"], "controller": params["controller"],
+                     "paper": {a: getattr(paper, a) for a in AXES} if paper is not None else {}})
+        failed |= not rec["passed"]
     md = table_markdown(rows, controllers)
-    out.mkdir(parents=True, exist_ok=True)
     (out / "table.md").write_text(md)
     (out / "table.json").write_text(json.dumps(rows, indent=2) + "\n")
     print(md)
-    print(f"table: {out / 'table.md'}, {out / 'table.json'}")
+    print(f"table: {out / 'table.md'}, {out / 'table.json'} (runs already in {out / 'runs.jsonl'} are "
+          "not flown again: a new --out flies them afresh)")
     return 1 if failed else 0
 
 
@@ -163,26 +179,66 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="fly one scenario (a file, or a bundled name: see list)")
     r.add_argument("file", help="scenario YAML path, or the name of a bundled scenario")
+    r.add_argument("--view", action="store_true", help="serve mq-view's live page on this run's vehicle")
     r.add_argument("--out", help="output directory (default runs/<scenario name>)")
     r.add_argument("--controller", choices=CONTROLLERS)
     r.add_argument("--estimator", choices=("ekf", "truth"))
     r.add_argument("--speedup", type=_speedup, default=0.0, help="times real time; 0 = flat out (default)")
     r.add_argument("--seed", type=_seed)
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
-    r.add_argument("--view", action="store_true", help="serve mq-view's live page on this run's vehicle")
+    r.add_argument("--transport", choices=TRANSPORTS, default="udp",
+                   help="udp: sim and autopilot as two programs (default); inprocess: one program, no HIL socket")
     t = sub.add_parser("table", help="run scenarios x controllers, print a Table-3-style table")
     t.add_argument("files", nargs="+")
     t.add_argument("--controllers", default=",".join(CONTROLLERS))
     t.add_argument("--out", default="runs/table")
+    t.add_argument("--workers", type=_workers, help="parallel runs (default: the core count)")
+    t.add_argument("--transport", choices=TRANSPORTS, default="inprocess")
+    c = sub.add_parser("campaign", help="run a campaign file: a grid or random draws of scenario runs")
+    c.add_argument("file")
+    c.add_argument("--out", required=True, help="output directory (runs.jsonl, summary.md, ...); resumes")
+    c.add_argument("--workers", type=_workers,
+                   help="parallel runs (default: the core count; half of it with --transport udp)")
+    c.add_argument("--engine", choices=("local", "dask"), default="local")
+    c.add_argument("--address", help="Dask scheduler address, e.g. tcp://host:8786 (default: a local cluster)")
+    c.add_argument("--transport", choices=TRANSPORTS, default="inprocess")
+    c.add_argument("--keep-logs", action="store_true", help="keep every run's tlog, not only the failed ones'")
     sub.add_parser("list", help="the bundled scenarios, by name")
     return p
+
+
+def _campaign(args) -> int:
+    from ground.campaign import load_campaign
+    from ground.campaign_run import CampaignOptions, run_campaign
+
+    plan = load_campaign(args.file)
+    opts = CampaignOptions(Path(args.out), args.workers, args.engine, args.address, args.transport,
+                           args.keep_logs)
+    try:
+        result = run_campaign(plan, opts)
+    except KeyboardInterrupt:
+        print(f"mq-scenario: campaign interrupted; the finished runs are in {opts.out_dir / 'runs.jsonl'}: "
+              "the same command runs the rest", file=sys.stderr)
+        return 130
+    out = opts.out_dir
+    print(f"campaign {plan.campaign.name}: {result['done']} of {result['total']} runs finished "
+          f"({result['ran']} now), {result['failed']} failed")
+    print(f"runs: {out / 'runs.jsonl'}\nsummary: {out / 'summary.md'}, {out / 'summary.csv'}")
+    return 0 if result["done"] == result["total"] else 1
+
+
+def _workers(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{text!r}: expected at least 1 worker")
+    return value
 
 
 def main(argv: list[str] | None = None) -> int:
     try:
         args = build_parser().parse_args(argv)
         with signals_interrupt():        # kill -INT / -TERM stop the pair as Ctrl-C does
-            return {"run": _run, "table": _table, "list": _list}[args.command](args)
+            return {"run": _run, "table": _table, "campaign": _campaign, "list": _list}[args.command](args)
     except (ConfigError, ValueError) as exc:
         print(f"mq-scenario: {exc}", file=sys.stderr)
         return 2

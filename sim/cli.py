@@ -25,11 +25,12 @@ from mqshared.mavlink_ids import HIL_PORT, LOOPBACK, SIM_COMPONENT, SYSTEM_ID, p
 from mqshared.strict_yaml import ConfigError
 from mqshared.udp_link import UdpLink
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
-from sim.config import load_sim_config
+from sim.config import SimConfig, load_sim_config
 from sim.faults import FaultSchedule, load_fault_schedule, parse_losses, schedule_states
 from sim.link.hil import HilServer
 from sim.physics import MODELS
 from sim.physics.rotors import FAULT_MODELS
+from sim.simulation import Simulation
 
 
 class _Parser(argparse.ArgumentParser):
@@ -77,12 +78,13 @@ def _finite(text: str) -> float:
     return value
 
 
-def _run_parser() -> _Parser:
+def run_parser() -> _Parser:
+    """The options of a run (also the in-process harness's sim options, mqharness/run.py)."""
     p = _Parser(prog="mq-sim", description="The modified-quadrotor plant over a lockstep MAVLink HIL link. "
                 "Subcommands: 'mq-sim feasibility --help', 'mq-sim selfcheck'.")
     p.add_argument("--airframe", default=str(DEFAULT_AIRFRAME), help="plant truth (airframe YAML)")
     p.add_argument("--config", default=str(DEFAULT_CONFIG), help="sim settings YAML")
-    p.add_argument("--hil", default=f"{LOOPBACK}:{HIL_PORT}", help="UDP address to listen on (HOST:PORT)")
+    p.add_argument("--hil", default=f"{LOOPBACK}:{HIL_PORT}", help="UDP address to listen on (HOST:PORT; port 0: any free one, reported)")
     p.add_argument("--speedup", type=_nonneg_float, default=1.0, help="times real time; 0 = flat out")
     p.add_argument("--seed", type=_seed, default=None, help="noise seed (default: the config's)")
     p.add_argument("--noise", choices=("on", "off"), default="on", help="off: ideal sensors")
@@ -102,14 +104,19 @@ def _run_parser() -> _Parser:
     return p
 
 
-def _run(argv: list[str]) -> int:
-    args = _run_parser().parse_args(argv)
+def simulation_from_args(args) -> tuple[SimConfig, Simulation]:
+    """The sim config and a ready Simulation for parsed run options (ConfigError for bad files)."""
     config = load_sim_config(args.config)
     airframe = load_airframe(args.airframe)
     schedule = load_fault_schedule(args.faults) if args.faults else FaultSchedule()
-    sim = build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
-                           args.init_pos, args.init_yaw, args.fault_model)
-    host, port = parse_endpoint(args.hil)
+    return config, build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
+                                    args.init_pos, args.init_yaw, args.fault_model)
+
+
+def _run(argv: list[str]) -> int:
+    args = run_parser().parse_args(argv)
+    config, sim = simulation_from_args(args)
+    host, port = parse_endpoint(args.hil, listen=True)
     try:
         link = UdpLink(bind=(host, port), system_id=SYSTEM_ID, component_id=SIM_COMPONENT)
     except OSError as exc:
@@ -119,6 +126,10 @@ def _run(argv: list[str]) -> int:
     with link:
         # Bound before the start line: the autopilot's HEARTBEATs wait in the socket, so
         # lockstep starts the moment the line comes (not at the autopilot's next call).
+        if args.start_on_stdin:
+            # For launchers that asked for any free port (--hil HOST:0): the one bound.
+            bound = link.local_address
+            print(f"sim: HIL port bound at {bound[0]}:{bound[1]}, waiting for the start line", flush=True)
         if args.start_on_stdin and not sys.stdin.readline():
             print("mq-sim: standard input closed before the start line: not starting", file=sys.stderr)
             return 1

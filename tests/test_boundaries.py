@@ -12,7 +12,7 @@ PURE = (
     "autopilot/navigation", "autopilot/mission", "autopilot/topics.py", "autopilot/commander.py",
     "autopilot/commander_types.py", "autopilot/tuning.py", "mqshared/px4_modes.py",
     "mqshared/strict_yaml.py", "mqshared/params.py", "mqshared/airframe.py", "mqshared/mission_item.py",
-    "mqshared/rotations.py", "mqshared/geo.py", "sim/simulation.py", "sim/config.py",
+    "mqshared/rotations.py", "mqshared/geo.py", "mqshared/names.py", "mqshared/metrics.py", "sim/simulation.py", "sim/config.py",
 )
 IMPURE_MODULES = {"pymavlink", "socket", "time", "threading", "asyncio", "select", "subprocess"}
 # The layers that compute a flight read no files either: each program's settings/wiring module loads
@@ -52,6 +52,21 @@ def test_programs_do_not_import_each_other(program):
 def test_shared_package_imports_no_program():
     bad = [str(f.relative_to(ROOT)) for f in py_files("mqshared") if imported_roots(f) & set(PROGRAMS)]
     assert not bad, bad
+
+
+HARNESS = "mqharness"       # the one package that may host the sim and the vehicle in one process
+
+
+@pytest.mark.parametrize("package", PROGRAMS + ("mqshared",))
+def test_only_the_harness_hosts_both_and_nothing_imports_it(package):
+    """ground/ starts the harness as a program (python -m mqharness.run), never imports it."""
+    bad = [str(f.relative_to(ROOT)) for f in py_files(package) if HARNESS in imported_roots(f)]
+    assert not bad, bad
+
+
+def test_the_harness_imports_no_ground():
+    bad = [str(f.relative_to(ROOT)) for f in py_files(HARNESS) if "ground" in imported_roots(f)]
+    assert py_files(HARNESS) and not bad, bad
 
 
 @pytest.mark.parametrize("rel", PURE)

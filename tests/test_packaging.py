@@ -22,7 +22,7 @@ def _data_dirs(folder: Path, package: str) -> set[str]:
 def test_the_explicit_package_list_is_the_tree():
     """Code packages (an __init__.py) and the data folders setuptools must be told about."""
     found = {str(p.parent.relative_to(ROOT)).replace("/", ".")
-             for top in ("autopilot", "sim", "ground", "mqshared") for p in (ROOT / top).rglob("__init__.py")}
+             for top in ("autopilot", "sim", "ground", "mqshared", "mqharness") for p in (ROOT / top).rglob("__init__.py")}
     found |= {"mq_configs"} | _data_dirs(ROOT / "configs", "mq_configs") | {"ground.view.static"}
     assert set(SETUPTOOLS["packages"]) == found
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 from typing import Protocol
 
 from mqshared.airframe import Airframe
+from mqshared.names import CONTROLLERS
 from autopilot.control.at2fbc import AT2FBC, AT2FBCGains
 from autopilot.control.backstepping import BCGains, Backstepping
 from autopilot.control.common import Nominal
@@ -34,7 +35,6 @@ from autopilot.control.ibsmc import IBSMC, IBSMCGains
 from autopilot.control.pid import PIDGains, CascadedPID
 from autopilot.topics import Reference, StateEstimate, Wrench
 
-CONTROLLERS = ("at2fbc", "bc", "ibsmc", "gfdtsmc", "pid")
 _KINDS = {
     "at2fbc": (AT2FBC, AT2FBCGains),
     "bc": (Backstepping, BCGains),
