@@ -100,6 +100,37 @@ class StateEstimate:
     valid: bool = True
 
 
+@dataclass(frozen=True, slots=True)
+class EstimatorHealth:
+    """How good the navigation filter says it is (ESTIMATOR_STATUS, EKF_STATUS_REPORT).
+
+    Test ratios are innovation^2 / (gate^2 S): above 1 the measurement was rejected.
+    Accuracies are 1-sigma from the covariance; ``rejected`` counts per channel
+    (autopilot.estimation.eskf.CHANNELS), ``resets`` all state resets so far.
+    """
+
+    time_usec: int
+    attitude_ok: bool
+    vel_horiz_ok: bool
+    vel_vert_ok: bool
+    pos_horiz_ok: bool
+    pos_vert_ok: bool
+    gps_glitch: bool
+    baro_fault: bool
+    mag_fault: bool
+    vel_ratio: float
+    pos_horiz_ratio: float
+    pos_vert_ratio: float
+    mag_ratio: float
+    vel_variance: float          # m^2/s^2, trace of the velocity block
+    pos_horiz_accuracy_m: float
+    pos_vert_accuracy_m: float
+    vel_accuracy_m_s: float
+    yaw_accuracy_rad: float
+    rejected: tuple[int, ...]
+    resets: int
+
+
 @dataclass(slots=True)
 class Reference:
     """The navigator's setpoint: a point of a time-parameterised trajectory."""

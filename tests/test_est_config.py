@@ -23,11 +23,13 @@ def test_the_repository_file_loads_and_makes_valid_parameters():
 def test_a_parameter_write_reaches_the_running_estimator():
     cfg = load_estimator_config(PATH)
     store = ParamStore(specs_from_dataclass(EstimatorConfig, cfg))
-    est = make_estimator("ekf", cfg)
-    store.on_change(lambda name, value: est.configure(apply_to_dataclass(est.config, store)))
+    est, base = make_estimator("complementary", cfg), make_estimator("ekf", cfg)
+    for e in (est, base):
+        store.on_change(lambda name, value, e=e: e.configure(apply_to_dataclass(e.config, store)))
     assert store.set("EKF_ATT_KP_YAW", 1.5) is None
     assert est.attitude.kp_yaw == 1.5 and est.config.att_kp_yaw == 1.5
     assert store.set("EKF_ATT_KP_YAW", 50.0) is not None and est.attitude.kp_yaw == 1.5
+    assert store.set("EKF_GATE", 4.0) is None and base.config.innov_gate_sigma == 4.0
 
 
 @pytest.mark.parametrize("edit, message", [
@@ -48,7 +50,7 @@ def test_mistakes_name_the_file_and_key(tmp_path, edit, message):
 
 def test_factory_names():
     cfg = load_estimator_config(PATH)
-    assert ESTIMATORS == ("ekf", "truth") and DEFAULT_ESTIMATOR == "ekf"
+    assert ESTIMATORS == ("ekf", "complementary", "truth") and DEFAULT_ESTIMATOR == "ekf"
     assert [make_estimator(n, cfg).name for n in ESTIMATORS] == list(ESTIMATORS)
     with pytest.raises(ValueError, match="unknown estimator 'kalman'"):
         make_estimator("kalman", cfg)

@@ -14,7 +14,11 @@ Owns: the estimator interface and the factory. Every estimator has
 - ``configure(EstimatorConfig)`` new tuning, state kept; ``reset()`` start over.
 
 ``make_estimator(name, config)`` builds one: ``"ekf"`` (the default, sensors only:
-ekf.py) or ``"truth"`` (HIL_STATE_QUATERNION, the paper's Assumption 3: truth.py).
+the error-state EKF, eskf.py), ``"complementary"`` (sensors only: the earlier cascade of
+complementary and per-axis filters, kept as a baseline, complementary.py) or
+``"truth"`` (HIL_STATE_QUATERNION, the paper's Assumption 3: truth.py). The EKF also
+has ``health() -> EstimatorHealth | None`` and ``events() -> list[str]`` (resets and
+detections since the last call); the others do not.
 Frames: NED world about ``origin``, FRD body, Euler ZYX; SI units.
 Must not: import pymavlink, sockets or clocks, or print.
 """
@@ -23,12 +27,13 @@ from __future__ import annotations
 from typing import Protocol
 
 from autopilot.estimation.config import EstimatorConfig, load_estimator_config
-from autopilot.estimation.ekf import SensorEstimator
+from autopilot.estimation.complementary import ComplementaryEstimator
+from autopilot.estimation.eskf import ErrorStateEkf
 from autopilot.estimation.truth import TruthEstimator
 from autopilot.topics import GpsSample, GroundTruth, SensorSample, StateEstimate
 from mqshared.geo import GeoOrigin
 
-ESTIMATORS = ("ekf", "truth")
+ESTIMATORS = ("ekf", "complementary", "truth")
 DEFAULT_ESTIMATOR = "ekf"
 
 
@@ -57,11 +62,14 @@ class Estimator(Protocol):
 def make_estimator(name: str, config: EstimatorConfig) -> Estimator:
     """The estimator called ``name``; ValueError (one line) for an unknown name."""
     if name == "ekf":
-        return SensorEstimator(config)
+        return ErrorStateEkf(config)
+    if name == "complementary":
+        return ComplementaryEstimator(config)
     if name == "truth":
         return TruthEstimator(config)
     raise ValueError(f"unknown estimator {name!r}: expected one of {', '.join(ESTIMATORS)}")
 
 
-__all__ = ["ESTIMATORS", "DEFAULT_ESTIMATOR", "Estimator", "EstimatorConfig", "SensorEstimator",
+__all__ = ["ESTIMATORS", "DEFAULT_ESTIMATOR", "ComplementaryEstimator", "ErrorStateEkf", "Estimator",
+           "EstimatorConfig",
            "TruthEstimator", "load_estimator_config", "make_estimator"]

@@ -75,6 +75,27 @@ class EstimatorConfig:
                                "after this many rejections in a row, reset the axis to it")
     pos_valid_timeout_s: float = _p("EKF_POS_TOUT", 0.5, 600.0, "s",
                                     "estimate reported invalid after this long without GPS")
+    # The error-state EKF (eskf.py); the keys above that it shares are named in its docstring.
+    cov_period_s: float = _c(0.0, 0.1)
+    init_tilt_sigma_deg: float = _c(0.01, 30.0)
+    init_yaw_sigma_deg: float = _c(0.1, 180.0)
+    gyro_noise_rad_s_rthz: float = _p("EKF_GYR_NOISE", 1e-6, 0.1, "rad/s/rtHz",
+                                      "gyro white noise density")
+    imu_accel_noise_m_s2_rthz: float = _p("EKF_ACC_NOISE", 1e-5, 1.0, "m/s^2/rtHz",
+                                          "accelerometer white noise density")
+    gyro_bias_rw_rad_s2_rthz: float = _p("EKF_GB_RW", 0.0, 0.1, "rad/s^2/rtHz",
+                                         "gyro bias random walk")
+    accel_bias_rw_m_s3_rthz: float = _p("EKF_AB_RW", 0.0, 1.0, "m/s^3/rtHz",
+                                        "accelerometer bias random walk")
+    gps_hgt_offset_gain: float = _c(0.0, 1.0)
+    mag_heading_sigma_deg: float = _p("EKF_HDG_NOISE", 0.01, 90.0, "deg",
+                                      "magnetometer heading noise (1 sigma)")
+    reset_timeout_s: float = _p("EKF_RESET_TOUT", 0.1, 600.0, "s",
+                                "a measurement rejected this long resets its state to it")
+    baro_stuck_s: float = _p("EKF_BARO_STUCK", 0.05, 60.0, "s",
+                             "a baro repeating its value exactly this long is stuck")
+    pos_accuracy_max_m: float = _p("EKF_POS_ACC_MAX", 0.1, 1000.0, "m",
+                                   "position invalid (failsafe) beyond this horizontal accuracy")
 
 
 def load_estimator_config(path: str | Path) -> EstimatorConfig:

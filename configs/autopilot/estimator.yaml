@@ -44,3 +44,22 @@ baro_sigma_m: 0.09
 innov_gate_sigma: 5.0
 gate_reset_count: 10               # rejections in a row (1 s of GPS, 0.2 s of baro): restart the axis there
 pos_valid_timeout_s: 5.0
+
+# The error-state EKF (--estimator ekf, autopilot/estimation/eskf.py). It also reads
+# gravity, init_time_s, origin_fixes, gps_min_fix_type, init_*_sigma, mag_declination,
+# gyro_bias_max, the GPS and baro sigmas, innov_gate_sigma and pos_valid_timeout_s above.
+# Noise densities are the sim's white noise times sqrt(dt): gyro 0.003 rad/s at 250 Hz
+# = 1.9e-4 rad/s/rtHz, accel 0.05 m/s^2 -> 3.2e-3 m/s^2/rtHz; both rounded up for
+# the motor-vibration-free but discretised model.
+cov_period_s: 0.01                 # covariance predicted on the IMU deltas at 100 Hz (as EKF2)
+init_tilt_sigma_deg: 1.0           # levelled from gravity on the ground (accel bias 0.05 -> 0.3 deg)
+init_yaw_sigma_deg: 5.0
+gyro_noise_rad_s_rthz: 0.0003
+imu_accel_noise_m_s2_rthz: 0.005
+gyro_bias_rw_rad_s2_rthz: 0.00001
+accel_bias_rw_m_s3_rthz: 0.0001
+gps_hgt_offset_gain: 0.01          # GPS-minus-baro height offset learned over ~100 fixes (10 s)
+mag_heading_sigma_deg: 2.0         # field noise 0.003 G on 0.3 G horizontal: 0.6 deg per sample
+reset_timeout_s: 5.0               # EKF2 resets after 5 s (EKF2_REQ... timeouts)
+baro_stuck_s: 0.5                  # 25 identical fresh samples (real noise never repeats)
+pos_accuracy_max_m: 5.0

@@ -1,4 +1,4 @@
-"""The sensor estimator (``--estimator ekf``): attitude filter + per-axis position/velocity filters.
+"""The complementary estimator (``--estimator complementary``, the baseline): attitude filter + per-axis position/velocity filters.
 
 Owns: initialisation and the wiring between the two filters of this package.
 - Attitude (attitude.py): gyro propagation, tilt from gravity (no GPS) or from GPS
@@ -46,10 +46,10 @@ _CONV_TAU_S = 0.5
 _BARO, _GPS_N, _GPS_E, _GPS_D, _GPS_VN, _GPS_VE, _GPS_VD = range(7)
 
 
-class SensorEstimator:
+class ComplementaryEstimator:
     """Estimator from HIL_SENSOR and HIL_GPS. See autopilot.estimation for the interface."""
 
-    name = "ekf"
+    name = "complementary"
 
     def __init__(self, config: EstimatorConfig):
         self.config = config

@@ -1,4 +1,4 @@
-"""The sensor estimator (--estimator ekf) on synthetic flights with known truth.
+"""The complementary estimator (--estimator complementary, the baseline) on synthetic flights with known truth.
 
 Measured with the sim's default sensors, seeds 1-10, errors from the end of the 3 s
 on-ground start (mean / worst of the 10 seeds):
@@ -18,7 +18,7 @@ import functools
 import numpy as np
 import pytest
 
-from autopilot.estimation import SensorEstimator, load_estimator_config, make_estimator
+from autopilot.estimation import ComplementaryEstimator, load_estimator_config, make_estimator
 from test_est_synthetic import (HOVER, RECTANGLE, REST_S, TILTED, YAW_TURN, errors, fly,
                                 record, tilt_and_yaw_error_deg)
 
@@ -34,7 +34,7 @@ def recording(name, seed=1, **kw):
 
 
 def run(rec, cfg=CFG, **kw):
-    est = make_estimator("ekf", cfg)
+    est = make_estimator("complementary", cfg)
     return est, fly(est, rec, **kw)
 
 
@@ -60,7 +60,7 @@ def test_gps_aiding_removes_the_manoeuvre_tilt_error():
 
 def test_starts_invalid_and_becomes_ready_after_init_and_origin():
     rec = recording("hover")
-    est = make_estimator("ekf", CFG)
+    est = make_estimator("complementary", CFG)
     assert est.estimate() is None and est.origin is None and not est.ready
     states = []
     for k, s in enumerate(rec.sensors[:600]):
@@ -121,7 +121,7 @@ def test_without_gps_the_attitude_still_uses_gravity_at_rest():
 
 def test_a_repeated_sample_is_ignored_and_time_going_back_resets():
     rec = recording("hover")
-    once, twice = make_estimator("ekf", CFG), make_estimator("ekf", CFG)
+    once, twice = make_estimator("complementary", CFG), make_estimator("complementary", CFG)
     for k, s in enumerate(rec.sensors[:1000]):
         once.on_sensor(s)
         twice.on_sensor(s)
@@ -170,8 +170,8 @@ def test_a_persistent_gps_jump_is_rejected_then_followed():
 
 def test_configure_keeps_the_state_and_changes_the_gains():
     rec = recording("hover")
-    est = make_estimator("ekf", CFG)
-    assert isinstance(est, SensorEstimator)
+    est = make_estimator("complementary", CFG)
+    assert isinstance(est, ComplementaryEstimator)
     for k, s in enumerate(rec.sensors[:1000]):
         est.on_sensor(s)
         if k in rec.gps:
