@@ -83,6 +83,9 @@ class Vehicle:
         self.allocator = Allocator(s.airframe)
         self.estimator = make_estimator(s.estimator, s.estimator_config)
         self._uses_truth = s.estimator == "truth"     # the EKF ignores ground truth: skip decoding it
+        # The EKF's resets and detections (STATUSTEXT) and health (ESTIMATOR_STATUS); others have none.
+        self._estimator_events = getattr(self.estimator, "events", None)
+        self._estimator_health = getattr(self.estimator, "health", None)
         self.commander = Commander(s.flight, None, s.airframe.mass_kg * s.airframe.gravity_m_s2)
         self.params = vehicle_params(self.controller, self.commander, self.estimator)
         missions = MissionServer(SYSTEM_ID, AUTOPILOT_COMPONENT, validator=self._validate_mission,
@@ -172,6 +175,11 @@ class Vehicle:
         self._last_sensor_us = time_usec
         est = self.estimator
         est.on_sensor(sensor_sample(f))
+        if self._estimator_events is not None:
+            for text in self._estimator_events():
+                for m in self.services.text(text, mavlink.MAV_SEVERITY_WARNING):
+                    box.gcs.append(self._gcs(m))
+                box.log.append(text)
         if not self._origin_known and est.origin is not None:
             self._origin_known = True
             self.commander.set_origin(est.origin)
@@ -276,6 +284,7 @@ class Vehicle:
             time_usec=time_usec, mode=out.mode, intended_mode=out.mode, armed=out.armed,
             landed_state=out.landed_state, failsafe=False, hil_connected=self._hil_connected,
             gps_fix=origin is not None, estimator_ok=bool(est is not None and est.valid), gps=self._gps,
+            estimator_health=self._estimator_health() if self._estimator_health is not None else None,
             prearm_ok=bool(self._hil_connected and est is not None and est.valid),
             p_W_m=est.p_W_m, v_W_m_s=est.v_W_m_s, euler_rad=est.euler_rad, omega_B_rad_s=est.omega_B_rad_s,
             origin=origin, home_p_W_m=(0.0, 0.0, 0.0) if origin is not None else None,

@@ -152,7 +152,7 @@ def table(results: list[Result]) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", default="1,2,3,4,5")
-    ap.add_argument("--estimator", choices=("ekf", "truth"), default="ekf")
+    ap.add_argument("--estimator", choices=("ekf", "complementary", "truth"), default="ekf")
     ap.add_argument("--faults", choices=("task1", "none"), default="task1")
     ap.add_argument("--plant-change", choices=("none", "task3"), default="none")
     ap.add_argument("--model", choices=("rigid", "paper"), default="rigid")
@@ -171,7 +171,7 @@ def main(argv=None) -> int:
     except ValueError as exc:
         print(f"task1_seeds: {exc}", file=sys.stderr)
         return 2
-    noise = args.estimator == "ekf"
+    noise = args.estimator != "truth"
     jobs = [Job(seed, args.estimator, TASK1_FAULTS if args.faults == "task1" else (),
                 TASK3_CHANGES if args.plant_change == "task3" else (), args.gains, overrides,
                 args.model, noise) for seed in seeds]

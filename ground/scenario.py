@@ -79,7 +79,7 @@ class Scenario:
     description: str = ""
     run_s: float | None = field(default=None, metadata={"min": 0.1})   # flight length; default duration + 10 s
     controller: str = "at2fbc"
-    estimator: Literal["ekf", "truth"] = "ekf"
+    estimator: Literal["ekf", "complementary", "truth"] = "ekf"
     model: Literal["rigid", "paper"] = "rigid"
     noise: bool = True
     seed: int = field(default=1, metadata={"min": 0})

@@ -146,7 +146,7 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("file")
     r.add_argument("--out", help="output directory (default runs/<scenario name>)")
     r.add_argument("--controller", choices=CONTROLLERS)
-    r.add_argument("--estimator", choices=("ekf", "truth"))
+    r.add_argument("--estimator", choices=("ekf", "complementary", "truth"))
     r.add_argument("--speedup", type=_speedup, default=0.0, help="times real time; 0 = flat out (default)")
     r.add_argument("--seed", type=_seed)
     r.add_argument("--no-figures", action="store_true", help="skip the PNG figures")

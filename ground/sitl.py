@@ -247,7 +247,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speedup", type=float, default=d.speedup, help="x real time; 0 = as fast as possible")
     # The same names the programs accept (they are programs: their lists are not imported).
     p.add_argument("--controller", default=d.controller, choices=("at2fbc", "bc", "ibsmc", "gfdtsmc", "pid"))
-    p.add_argument("--estimator", default=d.estimator, choices=("ekf", "truth"), help="ekf (sensors) | truth")
+    p.add_argument("--estimator", default=d.estimator, choices=("ekf", "complementary", "truth"),
+                   help="ekf (sensors: the error-state EKF) | complementary (sensors: the baseline) | truth")
     p.add_argument("--seed", type=int, default=d.seed)
     p.add_argument("--noise", choices=("on", "off"), default=d.noise)
     p.add_argument("--faults", metavar="PATH", help="the sim's fault schedule (YAML)")

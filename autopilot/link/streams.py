@@ -40,6 +40,7 @@ DEFAULT_INTERVALS_US: dict[int, int] = {
     mavlink.MAVLINK_MSG_ID_GLOBAL_POSITION_INT: _FAST,
     mavlink.MAVLINK_MSG_ID_ATTITUDE_TARGET: _FAST,
     mavlink.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW: _FAST,
+    mavlink.MAVLINK_MSG_ID_ESTIMATOR_STATUS: 500_000,  # sent only by an estimator with a health record
 }
 DISABLED, DEFAULT = -1, 0
 STAGGER_US = 4_000      # one control period at 250 Hz

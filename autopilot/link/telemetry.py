@@ -8,6 +8,11 @@ capability bits. A builder returns None when the snapshot lacks what the
 message needs (no geodetic origin yet, no reference while idle): nothing is
 sent rather than invented values. The sim models no battery, so BATTERY_STATUS
 and SYS_STATUS say "unknown" with the spec's invalid values.
+ESTIMATOR_STATUS and EKF_STATUS_REPORT come from the navigation filter's health
+(EstimatorHealth; absent for the complementary and truth estimators). EKF_STATUS_REPORT
+is ArduPilot's (ardupilotmega.xml, which MAVProxy and ArduPilot ground tools read), not in
+our ``development`` dialect: its class comes from pymavlink's ardupilotmega module and
+it is streamed only on request (SET_MESSAGE_INTERVAL / REQUEST_MESSAGE, id 193).
 The scheduler that decides when each builder runs is autopilot/link/streams.py.
 
 Must not: open sockets, read clocks or print.
@@ -23,6 +28,7 @@ from autopilot.link.snapshot import VehicleSnapshot
 from autopilot.topics import FlightMode, LandedState
 from mqshared.mavlink_ids import MAVLINK_VERSION, mavlink
 from mqshared.rotations import quat_from_euler
+from pymavlink.dialects.v20 import ardupilotmega as apm
 
 UINT16_MAX, INT16_MAX, INT16_MIN = 0xFFFF, 0x7FFF, -0x8000
 PWM_MIN_US, PWM_SPAN_US = 1000, 1000   # SERVO_OUTPUT_RAW: W/W_max 0..1 -> 1000..2000 us
@@ -108,6 +114,42 @@ def gps_raw_int(s: VehicleSnapshot):
         _clamp(g.eph_m * 100.0, 0, UINT16_MAX), _clamp(g.epv_m * 100.0, 0, UINT16_MAX),
         _clamp(math.hypot(vn, ve) * 100.0, 0, UINT16_MAX - 1), cog_cdeg, g.satellites_visible,
         0, _clamp(g.eph_m * 1000.0, 0, 2**32 - 1), _clamp(g.epv_m * 1000.0, 0, 2**32 - 1), 0, 0, 0)
+
+
+def estimator_status(s: VehicleSnapshot):
+    """Test ratios (> 1: the measurement was rejected) and 1-sigma accuracies of the EKF."""
+    h = s.estimator_health
+    if h is None:
+        return None
+    flags = ((mavlink.ESTIMATOR_ATTITUDE if h.attitude_ok else 0)
+             | (mavlink.ESTIMATOR_VELOCITY_HORIZ if h.vel_horiz_ok else 0)
+             | (mavlink.ESTIMATOR_VELOCITY_VERT if h.vel_vert_ok else 0)
+             | (mavlink.ESTIMATOR_POS_HORIZ_REL | mavlink.ESTIMATOR_POS_HORIZ_ABS if h.pos_horiz_ok else 0)
+             | (mavlink.ESTIMATOR_POS_VERT_ABS if h.pos_vert_ok else 0)
+             | (mavlink.ESTIMATOR_PRED_POS_HORIZ_REL | mavlink.ESTIMATOR_PRED_POS_HORIZ_ABS
+                if h.pos_horiz_ok else 0)
+             | (mavlink.ESTIMATOR_GPS_GLITCH if h.gps_glitch else 0))
+    # hagl and tas ratios: no range finder, no airspeed sensor (0 = nothing tested).
+    return mavlink.MAVLink_estimator_status_message(
+        h.time_usec, flags, h.vel_ratio, h.pos_horiz_ratio, h.pos_vert_ratio, h.mag_ratio, 0.0, 0.0,
+        h.pos_horiz_accuracy_m, h.pos_vert_accuracy_m)
+
+
+def ekf_status_report(s: VehicleSnapshot):
+    """ArduPilot's EKF_STATUS_REPORT: its "variances" are sqrt(test ratio), 1 = at the gate."""
+    h = s.estimator_health
+    if h is None:
+        return None
+    flags = ((apm.EKF_ATTITUDE if h.attitude_ok else 0)
+             | (apm.EKF_VELOCITY_HORIZ if h.vel_horiz_ok else 0)
+             | (apm.EKF_VELOCITY_VERT if h.vel_vert_ok else 0)
+             | (apm.EKF_POS_HORIZ_REL | apm.EKF_POS_HORIZ_ABS | apm.EKF_PRED_POS_HORIZ_REL
+                | apm.EKF_PRED_POS_HORIZ_ABS if h.pos_horiz_ok else 0)
+             | (apm.EKF_POS_VERT_ABS if h.pos_vert_ok else 0)
+             | (apm.EKF_GPS_GLITCHING if h.gps_glitch else 0))
+    return apm.MAVLink_ekf_status_report_message(
+        flags, math.sqrt(h.vel_ratio), math.sqrt(h.pos_horiz_ratio), math.sqrt(h.pos_vert_ratio),
+        math.sqrt(h.mag_ratio), 0.0, 0.0)
 
 
 def extended_sys_state(s: VehicleSnapshot):
@@ -204,6 +246,8 @@ BUILDERS: dict[int, Callable[[VehicleSnapshot], object]] = {
     mavlink.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED: position_target_local_ned,
     mavlink.MAVLINK_MSG_ID_ATTITUDE_TARGET: attitude_target,
     mavlink.MAVLINK_MSG_ID_CURRENT_MODE: current_mode,
+    mavlink.MAVLINK_MSG_ID_ESTIMATOR_STATUS: estimator_status,
+    apm.MAVLINK_MSG_ID_EKF_STATUS_REPORT: ekf_status_report,
 }
 
 
