@@ -13,7 +13,12 @@ IAE over the 30 s from the mission start, as ground/report.py defines it: x, y, 
 phi and theta against zero (Eq. 27), psi = truth minus reference yaw, wrapped;
 trapezoid on the 4 ms HIL grid (the report samples the tlog instead, so the two
 differ in the third digit). Also the mean yaw error over the last 5 s
-(``psi_off``: the offset the faults leave) and the mission item in progress at its end.
+(``psi_off``: the offset the faults leave), the mission item in progress at its end,
+and the estimator's own error, IAE over the same window (``est_n``, ``est_e``, ``est_d``,
+m s): the estimate (what LOCAL_POSITION_NED carries) minus the truth expressed in the
+estimator's frame: N, E about its origin (the mean of its first GPS fixes, so the
+origin's own averaging error is not counted as an estimate error), D from the start (both
+sensor estimators take their height from the baro, relative to where they started).
 
     python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|truth]
         [--faults task1|none] [--plant-change task3] [--gains FILE] [--set NAME=VALUE ...]
@@ -47,6 +52,7 @@ MISSION = ROOT / "configs" / "missions" / "task1_rectangle.yaml"
 START_S = 3.0                       # ground/scenario.py start_at_s default
 DURATION_S = 30.0
 AXES = ("x", "y", "z", "phi", "theta", "psi")
+EST_AXES = ("est_n", "est_e", "est_d")
 TASK1_FAULTS = ((15.0, 1, 0.95), (15.0, 2, 0.95), (15.0, 5, 0.5))     # DESIGN 6
 TASK3_CHANGES = ((10.0, 1.2, 1.2), (20.0, 1.0, 1.0))                   # task3_rigid_truth.yaml
 
@@ -70,6 +76,7 @@ class Result:
     iae: dict
     max_abs: dict
     psi_off: float            # mean yaw error over the last 5 s of the window, rad
+    est_iae: dict             # estimate - truth, IAE per NED axis (module docstring), m s
     crashed: bool
     item: str                 # MISSION_CURRENT seq / total at the end of the window
 
@@ -104,7 +111,7 @@ def fly(job: Job) -> Result:
     enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
     armed_bit = mavlink.MAV_MODE_FLAG_SAFETY_ARMED
     t_end = START_S + job.duration_s
-    rows = []
+    rows, est_rows, home_in_est = [], [], None
     while sim.time_usec * 1e-6 <= t_end + 1e-9 and not sim.plant.crashed:
         truth, reading, gps = sim.sense()
         parts = [enc.hil_sensor(reading)]
@@ -120,6 +127,12 @@ def fly(job: Job) -> Result:
             ref = out.reference
             rows.append((t, *np.subtract(truth.p_W_m, ref.p_W_m), *truth.euler_rad[:2],
                          math.remainder(truth.euler_rad[2] - ref.yaw_rad, 2.0 * math.pi)))
+            est = vehicle._estimate
+            if home_in_est is None:
+                home = sim.sensors.origin
+                n, e, _ = vehicle.estimator.origin.to_ned(home.lat_deg, home.lon_deg, home.alt_m)
+                home_in_est = (n, e, 0.0)
+            est_rows.append((t, *np.subtract(est.p_W_m, np.add(truth.p_W_m, home_in_est))))
         sim.advance(sim.command_from_controls(controls[:6], bool(mode & armed_bit)))
     a = np.array(rows)
     t = a[:, 0]
@@ -127,7 +140,9 @@ def fly(job: Job) -> Result:
     max_abs = {ax: float(np.max(np.abs(a[:, i + 1]))) for i, ax in enumerate(AXES)}
     last = t >= t[-1] - 5.0
     out = vehicle._out
-    return Result(job.seed, iae, max_abs, float(np.mean(a[last, 6])), sim.plant.crashed,
+    e = np.array(est_rows)
+    est_iae = {ax: float(np.trapezoid(np.abs(e[:, i + 1]), e[:, 0])) for i, ax in enumerate(EST_AXES)}
+    return Result(job.seed, iae, max_abs, float(np.mean(a[last, 6])), est_iae, sim.plant.crashed,
                   f"{out.mission_current}/{out.mission_total}")
 
 
@@ -140,11 +155,12 @@ def _parse_value(text: str):
 
 
 def table(results: list[Result]) -> str:
-    head = "| seed | " + " | ".join(AXES) + " | psi_off (rad) | max |x| | max |y| | result |"
-    lines = [head, "|---" * (len(AXES) + 5) + "|"]
+    head = "| seed | " + " | ".join(AXES + EST_AXES) + " | psi_off (rad) | max |x| | max |y| | result |"
+    lines = [head, "|---" * (len(AXES) + len(EST_AXES) + 5) + "|"]
     for r in results:
         state = "CRASHED" if r.crashed else f"item {r.item}"
         lines.append(f"| {r.seed} | " + " | ".join(f"{r.iae[a]:.3f}" for a in AXES)
+                     + " | " + " | ".join(f"{r.est_iae[a]:.3f}" for a in EST_AXES)
                      + f" | {r.psi_off:+.4f} | {r.max_abs['x']:.2f} | {r.max_abs['y']:.2f} | {state} |")
     return "\n".join(lines)
 
@@ -183,6 +199,8 @@ def main(argv=None) -> int:
     print(table(results))
     worst = {a: max(r.iae[a] for r in results) for a in AXES}
     print("worst: " + " ".join(f"{a} {worst[a]:.3f}" for a in AXES))
+    print("estimate error, worst: " + " ".join(f"{a} {max(r.est_iae[a] for r in results):.3f}"
+                                               for a in EST_AXES))
     print(f"task1_worst_y_iae={worst['y']:.3f}")
     return 0
 
