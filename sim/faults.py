@@ -1,4 +1,4 @@
-"""Fault schedules: when each rotor loses effectiveness, and when mass/inertia change.
+"""Fault schedules: when each rotor loses effectiveness, when mass/inertia change, and sensor faults.
 
 Owns: the schedule file format (configs/faults/*.yaml, loaded strictly), the
 ``--loss 1=0.95,2=0.95`` shorthand, and the Timeline that releases events in
@@ -11,6 +11,9 @@ File format:
       - {t_s: 15.0, motor: 1, loss: 0.95}
     plant_changes:   # optional; scales of the airframe file's mass and inertia
       - {t_s: 10.0, mass_scale: 1.2, inertia_scale: 1.2}
+    sensor_faults:   # optional; unit gps|mag|baro|accel|gyro, kind ok|off|stuck|garbage|wrong
+      - {t_s: 20.0, unit: gps, kind: wrong, value: 10.0}   # value: the WRONG magnitude
+                     # (gps: jump north, m; mag: disturbance, G; baro: offset, m), see sim/sensors.py
 
 An event at t_s acts at the start of the first physics step whose start time is
 >= t_s, so it lands on exact sim time whatever the lockstep speed. Times are
@@ -24,6 +27,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from typing import Literal
 
 from mqshared.airframe import N_ROTORS
 from mqshared.strict_yaml import load_file
@@ -46,9 +51,18 @@ class PlantChange:
 
 
 @dataclass(frozen=True)
+class SensorFault:
+    t_s: float = field(metadata={"min": 0.0})
+    unit: Literal["gps", "mag", "baro", "accel", "gyro"] = "gps"
+    kind: Literal["ok", "off", "stuck", "garbage", "wrong"] = "ok"
+    value: float | None = None
+
+
+@dataclass(frozen=True)
 class FaultSchedule:
     faults: tuple[FaultEvent, ...] = ()
     plant_changes: tuple[PlantChange, ...] = ()
+    sensor_faults: tuple[SensorFault, ...] = ()
 
 
 def load_fault_schedule(path: str | Path) -> FaultSchedule:
@@ -95,6 +109,8 @@ def schedule_states(schedule: FaultSchedule) -> list[ScheduleState]:
     for t_usec, kind, event in Timeline(schedule).events:
         if kind == "fault":
             losses[event.motor - 1] = event.loss
+        elif kind == "sensor":
+            continue
         else:
             scales = (event.mass_scale, event.inertia_scale)
         state = ScheduleState(t_usec * 1e-6, tuple(losses), *scales)
@@ -111,6 +127,7 @@ class Timeline:
     def __init__(self, schedule: FaultSchedule):
         tagged = [(to_usec(e.t_s), i, "fault", e) for i, e in enumerate(schedule.faults)]
         tagged += [(to_usec(c.t_s), len(tagged) + i, "plant", c) for i, c in enumerate(schedule.plant_changes)]
+        tagged += [(to_usec(f.t_s), len(tagged) + i, "sensor", f) for i, f in enumerate(schedule.sensor_faults)]
         self.events = [(t, kind, e) for t, _, kind, e in sorted(tagged, key=lambda x: x[:2])]
         self._next = 0
 

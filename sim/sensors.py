@@ -17,6 +17,16 @@ fields they feed:
 A group is "fresh" when sim time has reached its next sample time; between
 samples the last value is repeated and the HIL_SENSOR fields_updated bits are
 cleared for it. With noise off there is neither noise nor bias.
+Sensor faults (``set_fault(unit, kind)``; units gps, mag, baro, accel, gyro; kinds
+with the values of MAVLink's FAILURE_TYPE, so the link passes them through):
+OFF - no new samples (no HIL_GPS; mag/baro never fresh); STUCK - the last good
+reading repeated (with new times); GARBAGE - uniform random values (GPS +-500 m,
+mag +-1 G, baro +-50 hPa, accel +-50 m/s^2, gyro +-20 rad/s) from a generator
+seeded off the run's own at the first garbage sample; WRONG - a plausible but
+wrong value: GPS moved ``gps_glitch_m`` north plus ``gps_drift_m_s`` times the
+time since the fault began (a jump or a drift), mag plus ``mag_disturbance_gauss``
+along body y (interference), baro reading ``baro_offset_m`` higher. OFF and WRONG
+are not modelled for the IMU (``SUPPORTED``).
 
 Frames: NED world, FRD body. Time: integer microseconds of sim time.
 Must not: import pymavlink, sockets or clocks, or print.
@@ -42,6 +52,16 @@ _LAPSE_K_M = 0.0065
 _EXPONENT = 5.25588
 _COG_MIN_SPEED_M_S = 0.2
 _NORMALS_BLOCK = 4096
+
+# Sensor fault kinds: the values of MAVLink's FAILURE_TYPE (common.xml).
+FAULT_OK, FAULT_OFF, FAULT_STUCK, FAULT_GARBAGE, FAULT_WRONG = 0, 1, 2, 3, 4
+FAULT_NAMES = ("ok", "off", "stuck", "garbage", "wrong")
+SENSOR_UNITS = ("gps", "mag", "baro", "accel", "gyro")
+_ALL = frozenset(range(5))
+SUPPORTED = {"gps": _ALL, "mag": _ALL, "baro": _ALL,
+             "accel": frozenset({FAULT_OK, FAULT_STUCK, FAULT_GARBAGE}),
+             "gyro": frozenset({FAULT_OK, FAULT_STUCK, FAULT_GARBAGE})}
+_GARBAGE_SPAN = {"gps": 500.0, "mag": 1.0, "baro": 50.0, "accel": 50.0, "gyro": 20.0}
 
 
 def isa_pressure_hpa(alt_msl_m: float) -> float:
@@ -117,6 +137,16 @@ class SensorSuite:
         self._next = [0.0, 0.0, 0.0]           # next mag, baro, gps sample time (usec)
         self._mag = (0.0, 0.0, 0.0)
         self._baro = (0.0, 0.0, 0.0)
+        # Sensor faults: unit -> (kind, start usec); STUCK values; the last readings sent.
+        self._faults: dict[str, tuple[int, int]] = {}
+        self._stuck: dict[str, tuple] = {}
+        self._garbage_rng: np.random.Generator | None = None
+        self._last_r: SensorReading | None = None
+        self._last_gps: GpsReading | None = None
+        self.gps_glitch_m = 10.0
+        self.gps_drift_m_s = 0.0
+        self.mag_disturbance_gauss = 0.15
+        self.baro_offset_m = 5.0
 
     def _gauss(self, n: int) -> list[float]:
         """n standard normals (zeros when noise is off)."""
@@ -129,8 +159,94 @@ class SensorSuite:
         self._k = k + n
         return self._normals[k:k + n]
 
+    def set_fault(self, unit: str, kind: int, time_usec: int) -> None:
+        """Start (or with FAULT_OK end) a fault of ``unit``; ValueError if not modelled."""
+        if kind not in SUPPORTED[unit]:
+            raise ValueError(f"{unit} {FAULT_NAMES[kind]} is not simulated")
+        faults = self._faults
+        faults.pop(unit, None)
+        self._stuck.pop(unit, None)
+        if kind != FAULT_OK:
+            faults[unit] = (kind, time_usec)
+
+    def fault(self, unit: str) -> int:
+        return self._faults.get(unit, (FAULT_OK, 0))[0]
+
     def sample(self, truth: PlantTruth, time_usec: int) -> tuple[SensorReading, GpsReading | None]:
         """The readings at ``time_usec``; the GPS reading only when one is due."""
+        reading, gps = self._sample(truth, time_usec)
+        if self._faults:
+            reading, gps = self._apply_faults(reading, gps, time_usec)
+        self._last_r = reading
+        if gps is not None:
+            self._last_gps = gps
+        return reading, gps
+
+    def _garbage(self, unit: str, n: int) -> list[float]:
+        if self._garbage_rng is None:
+            self._garbage_rng = np.random.default_rng(int(self._rng.integers(2**63)))
+        span = _GARBAGE_SPAN[unit]
+        return self._garbage_rng.uniform(-span, span, n).tolist()
+
+    def _apply_faults(self, r: SensorReading, gps: GpsReading | None, time_usec: int):
+        """The readings as the faulty sensors report them (see the module docstring)."""
+        last_r = self._last_r if self._last_r is not None else r
+        stuck = self._stuck
+        for unit, (kind, t0_usec) in self._faults.items():
+            if kind == FAULT_STUCK and unit not in stuck:
+                stuck[unit] = (last_r, self._last_gps)       # the last reading before the fault
+            held_r, held_gps = stuck.get(unit, (last_r, self._last_gps))
+            if unit == "accel":
+                r = r._replace(accel_B_m_s2=held_r.accel_B_m_s2 if kind == FAULT_STUCK
+                               else tuple(self._garbage(unit, 3)))
+            elif unit == "gyro":
+                r = r._replace(gyro_B_rad_s=held_r.gyro_B_rad_s if kind == FAULT_STUCK
+                               else tuple(self._garbage(unit, 3)))
+            elif unit == "mag":
+                r = self._mag_fault(r, kind, held_r)
+            elif unit == "baro":
+                r = self._baro_fault(r, kind, held_r)
+            elif gps is not None:
+                gps = self._gps_fault(gps, kind, held_gps, (time_usec - t0_usec) * 1e-6)
+        return r, gps
+
+    def _mag_fault(self, r: SensorReading, kind: int, held: SensorReading) -> SensorReading:
+        if kind == FAULT_OFF:
+            return r._replace(mag_B_gauss=held.mag_B_gauss, mag_fresh=False)
+        if kind == FAULT_STUCK:
+            return r._replace(mag_B_gauss=held.mag_B_gauss)
+        if not r.mag_fresh:
+            return r._replace(mag_B_gauss=held.mag_B_gauss)         # the last value repeated
+        if kind == FAULT_GARBAGE:
+            return r._replace(mag_B_gauss=tuple(self._garbage("mag", 3)))
+        mx, my, mz = r.mag_B_gauss
+        return r._replace(mag_B_gauss=(mx, my + self.mag_disturbance_gauss, mz))
+
+    def _baro_fault(self, r: SensorReading, kind: int, held: SensorReading) -> SensorReading:
+        if kind in (FAULT_OFF, FAULT_STUCK):
+            return r._replace(abs_pressure_hpa=held.abs_pressure_hpa, pressure_alt_m=held.pressure_alt_m,
+                              temperature_degc=held.temperature_degc,
+                              baro_fresh=r.baro_fresh and kind == FAULT_STUCK)
+        if not r.baro_fresh:
+            return r._replace(abs_pressure_hpa=held.abs_pressure_hpa, pressure_alt_m=held.pressure_alt_m)
+        p_hpa = (r.abs_pressure_hpa + self._garbage("baro", 1)[0] if kind == FAULT_GARBAGE
+                 else isa_pressure_hpa(r.pressure_alt_m + self.baro_offset_m))
+        return r._replace(abs_pressure_hpa=p_hpa, pressure_alt_m=isa_altitude_m(p_hpa))
+
+    def _gps_fault(self, g: GpsReading, kind: int, held: GpsReading | None, age_s: float):
+        if kind == FAULT_OFF:
+            return None
+        if kind == FAULT_STUCK:
+            return held._replace(time_usec=g.time_usec) if held is not None else None
+        n, e, d = self.origin.to_ned(g.lat_e7 * 1e-7, g.lon_e7 * 1e-7, g.alt_mm * 1e-3)
+        if kind == FAULT_GARBAGE:
+            dn, de, dd = self._garbage("gps", 3)
+        else:
+            dn, de, dd = self.gps_glitch_m + self.gps_drift_m_s * age_s, 0.0, 0.0
+        lat, lon, alt = self.origin.to_geodetic(n + dn, e + de, d + dd)
+        return g._replace(lat_e7=round(lat * 1e7), lon_e7=round(lon * 1e7), alt_mm=round(alt * 1000.0))
+
+    def _sample(self, truth: PlantTruth, time_usec: int) -> tuple[SensorReading, GpsReading | None]:
         sa, sg, sm, sb, sh, sv, sw = self._sigma
         n0, n1, n2, n3, n4, n5 = self._gauss(6)
         f, w = truth.specific_force_B_m_s2, truth.omega_B_rad_s

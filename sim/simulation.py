@@ -8,7 +8,11 @@ period = ``steps_per_period`` physics steps, and every way beta_i changes:
   it fires; a time already past fires at the next physics step),
 - commands (sim/link/services.py sets SIM_MOTn_LOSS).
 All of them go through the SIM_MOTn_LOSS parameter, so the parameter always
-equals the plant's beta_n. Events act at the start of the first physics step
+equals the plant's beta_n. Sensor faults likewise go through SIM_<UNIT>_FAIL
+(GPS, MAG, BARO, ACC, GYR; a FAILURE_TYPE value, one the sensors do not model is
+refused with a reason) and the WRONG magnitudes SIM_GPS_GLITCH, SIM_GPS_DRIFT,
+SIM_MAG_DIST and SIM_BARO_OFS (sim/sensors.py), from the schedule's
+sensor_faults, PARAM_SET or MAV_CMD_INJECT_FAILURE. Events act at the start of the first physics step
 whose start time is >= their time. Things worth telling the operator (fault
 changes, plant changes, a crash) are queued in ``notices`` as (level, text);
 the link turns them into STATUSTEXT and stdout lines.
@@ -25,9 +29,16 @@ from mqshared.airframe import N_ROTORS
 from mqshared.params import ParamSpec, ParamStore
 from sim.faults import FaultSchedule, Timeline, to_usec
 from sim.physics.plant import Plant
-from sim.sensors import SensorSuite
+from sim.sensors import FAULT_NAMES, SENSOR_UNITS, SUPPORTED, SensorSuite
 
 AT_S_MAX = 1.0e6
+# Parameter of each sensor unit's fault kind, and of the WRONG magnitudes (sensor attribute).
+FAIL_PARAM = dict(zip(SENSOR_UNITS, ("SIM_GPS_FAIL", "SIM_MAG_FAIL", "SIM_BARO_FAIL", "SIM_ACC_FAIL",
+                                     "SIM_GYR_FAIL")))
+_UNIT_OF_PARAM = {v: k for k, v in FAIL_PARAM.items()}
+_MAGNITUDES = {"SIM_GPS_GLITCH": "gps_glitch_m", "SIM_GPS_DRIFT": "gps_drift_m_s",
+               "SIM_MAG_DIST": "mag_disturbance_gauss", "SIM_BARO_OFS": "baro_offset_m"}
+_WRONG_PARAM = {"gps": "SIM_GPS_GLITCH", "mag": "SIM_MAG_DIST", "baro": "SIM_BARO_OFS"}
 
 
 def loss_param(motor: int) -> str:
@@ -45,7 +56,21 @@ def sim_param_specs() -> list[ParamSpec]:
             ParamSpec(f"SIM_MOT{n}_AT_S", -1.0, -1.0, AT_S_MAX, "s",
                       f"Sim time to apply SIM_MOT{n}_TLOSS (negative = none)"),
         ]
+    for unit, name in FAIL_PARAM.items():
+        specs.append(ParamSpec(name, 0, 0, 4, "", f"{unit} fault: FAILURE_TYPE 0 ok, 1 off, 2 stuck, "
+                                                  "3 garbage, 4 wrong", is_int=True))
+    specs += [ParamSpec("SIM_GPS_GLITCH", 10.0, -1000.0, 1000.0, "m", "GPS WRONG: position jump north"),
+              ParamSpec("SIM_GPS_DRIFT", 0.0, -10.0, 10.0, "m/s", "GPS WRONG: drift north, from the fault"),
+              ParamSpec("SIM_MAG_DIST", 0.15, -2.0, 2.0, "G", "mag WRONG: disturbance along body y"),
+              ParamSpec("SIM_BARO_OFS", 5.0, -1000.0, 1000.0, "m", "baro WRONG: altitude offset")]
     return specs
+
+
+def _refuse_unmodelled(name: str, value: float) -> str | None:
+    unit = _UNIT_OF_PARAM.get(name)
+    if unit is not None and int(value) == value and int(value) not in SUPPORTED[unit]:
+        return f"{name}: {unit} {FAULT_NAMES[int(value)]} is not simulated"
+    return None
 
 
 class Simulation:
@@ -62,6 +87,7 @@ class Simulation:
         self.period_usec = physics_dt_usec * steps_per_period
         self.params = ParamStore(sim_param_specs())
         self.params.on_change(self._on_param)
+        self.params.add_validator(_refuse_unmodelled)
         self.notices: list[tuple[str, str]] = []
         self.bad_controls = 0
         self.steps = 0
@@ -116,6 +142,12 @@ class Simulation:
         for _, kind, event in self._timeline.pop_due(now):
             if kind == "fault":
                 self.params.set(loss_param(event.motor), event.loss)
+            elif kind == "sensor":
+                if event.value is not None and event.unit in _WRONG_PARAM:
+                    self.params.set(_WRONG_PARAM[event.unit], event.value)
+                reason = self.params.set(FAIL_PARAM[event.unit], FAULT_NAMES.index(event.kind))
+                if reason is not None:
+                    self.notices.append(("warning", f"sim: schedule: {reason}"))
             else:
                 self.plant.set_mass_inertia_scale(event.mass_scale, event.inertia_scale)
                 self.notices.append(("notice", f"sim: t={now * 1e-6:.3f} s mass x{event.mass_scale:g} "
@@ -136,7 +168,16 @@ class Simulation:
         return due
 
     def _on_param(self, name: str, value: float) -> None:
-        if name.endswith("_LOSS") and not name.endswith("_TLOSS"):
+        unit = _UNIT_OF_PARAM.get(name)
+        if unit is not None:
+            kind = int(value)
+            if self.sensors.fault(unit) != kind:
+                self.sensors.set_fault(unit, kind, self.time_usec)
+                self.notices.append(("notice", f"sim: t={self.time_usec * 1e-6:.3f} s {unit} fault "
+                                               f"{FAULT_NAMES[kind]}"))
+        elif name in _MAGNITUDES:
+            setattr(self.sensors, _MAGNITUDES[name], value)
+        elif name.endswith("_LOSS") and not name.endswith("_TLOSS"):
             motor = int(name[len("SIM_MOT")])
             if self.plant.losses()[motor - 1] != value:
                 self.plant.set_loss(motor, value)

@@ -5,7 +5,9 @@ loop feeds messages in and sends what comes back):
 - MAV_CMD_INJECT_FAILURE in COMMAND_LONG or COMMAND_INT (common.xml): param1
   FAILURE_UNIT, param2 FAILURE_TYPE, param3 instance 1..6 or 0 = all.
   FAILURE_UNIT_SYSTEM_MOTOR with FAILURE_TYPE_OFF sets beta = 1 (total loss),
-  FAILURE_TYPE_OK beta = 0. A value that is not a finite integer of its enum
+  FAILURE_TYPE_OK beta = 0. FAILURE_UNIT_SENSOR_GPS / _MAG / _BARO / _ACCEL / _GYRO
+  (instance 0 or 1: one of each) set SIM_<UNIT>_FAIL to the FAILURE_TYPE, where the
+  sensors model it (sim/sensors.py SUPPORTED); WRONG uses the SIM_* magnitudes. A value that is not a finite integer of its enum
   (or instance outside 0..6) -> MAV_RESULT_DENIED; a valid unit or type we do
   not simulate -> MAV_RESULT_UNSUPPORTED. Refusals change nothing and come with
   a STATUSTEXT giving the reason. The newer param4 instance bitmask (used when
@@ -27,12 +29,15 @@ from mqshared.airframe import N_ROTORS
 from mqshared.mavlink_ids import mavlink
 from mqshared.param_protocol import ParamService
 from mqshared.statustext import StatusText
-from sim.simulation import Simulation, loss_param
+from sim.simulation import FAIL_PARAM, Simulation, loss_param
 
 _SEVERITY = {"notice": mavlink.MAV_SEVERITY_NOTICE, "warning": mavlink.MAV_SEVERITY_WARNING,
              "critical": mavlink.MAV_SEVERITY_CRITICAL}
 _COMMANDS = (mavlink.MAVLINK_MSG_ID_COMMAND_LONG, mavlink.MAVLINK_MSG_ID_COMMAND_INT)
 _LOSS_OF_TYPE = {mavlink.FAILURE_TYPE_OFF: 1.0, mavlink.FAILURE_TYPE_OK: 0.0}
+_SENSOR_OF_UNIT = {mavlink.FAILURE_UNIT_SENSOR_GPS: "gps", mavlink.FAILURE_UNIT_SENSOR_MAG: "mag",
+                   mavlink.FAILURE_UNIT_SENSOR_BARO: "baro", mavlink.FAILURE_UNIT_SENSOR_ACCEL: "accel",
+                   mavlink.FAILURE_UNIT_SENSOR_GYRO: "gyro"}
 
 
 def _enum_member(value: float, enum: str) -> int | None:
@@ -106,6 +111,14 @@ class SimServices:
         if not (math.isfinite(instance_value) and instance_value == int(instance_value)
                 and 0 <= instance_value <= N_ROTORS):
             return mavlink.MAV_RESULT_DENIED, f"sim: inject failure: instance {instance_value:g} not in 0..{N_ROTORS}"
+        if unit in _SENSOR_OF_UNIT:
+            if instance_value > 1:
+                return (mavlink.MAV_RESULT_DENIED,
+                        f"sim: inject failure: instance {instance_value:g}: one {_SENSOR_OF_UNIT[unit]} (0 or 1)")
+            reason = self.sim.params.set(FAIL_PARAM[_SENSOR_OF_UNIT[unit]], ftype)
+            if reason is not None:
+                return mavlink.MAV_RESULT_UNSUPPORTED, f"sim: inject failure: {reason}"
+            return mavlink.MAV_RESULT_ACCEPTED, None
         if unit != mavlink.FAILURE_UNIT_SYSTEM_MOTOR:
             return (mavlink.MAV_RESULT_UNSUPPORTED,
                     f"sim: inject failure: {mavlink.enums['FAILURE_UNIT'][unit].name} not simulated")
