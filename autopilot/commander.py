@@ -48,7 +48,11 @@ Failsafes: HIL loss (the wiring says so) ends the flight: disarm and say so, and
 say again when the plant returns that the vehicle is disarmed. GCS loss: no GCS
 message for COM_DL_LOSS_T wall seconds, once a GCS has been seen, armed in the
 air -> NAV_DLL_ACT (0 report only, 1 HOLD, 2 RTL, 3 LAND), once per loss; it
-never replaces LAND, and replaces RTL only with LAND.
+never replaces LAND, and replaces RTL only with LAND. Position loss: the estimate
+turning invalid while armed in the air (the EKF's horizontal accuracy beyond
+EKF_POS_ACC_MAX, e.g. dead-reckoning without GPS; the complementary filter's GPS
+timeout) -> LAND, once per loss, told as a CRITICAL failsafe; the landing goes on
+if the estimate recovers.
 
 Speeds in force: reset to the parameters at arming and by set_params; changed
 by change_speed(). A mission's DO_CHANGE_SPEED items change them for that
@@ -126,6 +130,7 @@ class Commander:
         self._hil, self._hil_flight_lost = False, False
         self._gcs_wall: float | None = None
         self._gcs_lost = self._gcs_acted = False
+        self._pos_lost = False
         self._candidate_since: float | None = None
         self._ground_since, self._takeoff_alt0 = 0.0, 0.0
         self._events: list[Event] = []
@@ -376,6 +381,11 @@ class Commander:
         self._detect_landing(estimate, thrust_n if self._armed else 0.0)
         if self._gcs_wall is not None:
             self._gcs_failsafe(now_wall_s)
+        if not estimate.valid:
+            self._position_failsafe()
+        elif self._pos_lost:
+            self._pos_lost = False
+            self._emit(EventKind.FAILSAFE, "Position estimate valid again", Severity.NOTICE)
         ref = None
         if self._armed and self._nav is not None:
             ref = self._nav.update(t_s, estimate.p_W_m)
@@ -450,6 +460,17 @@ class Commander:
         self._set_mode(target, "GCS lost failsafe")
         self._emit(EventKind.FAILSAFE, f"GCS lost: failsafe {target.name}", Severity.CRITICAL)
         self._plan(target, p.takeoff_alt_m)
+
+    def _position_failsafe(self) -> None:
+        if self._pos_lost or not (self._armed and self._in_air()):
+            return
+        self._pos_lost = True
+        if self._mode is FlightMode.LAND:
+            self._emit(EventKind.FAILSAFE, "Position estimate lost: landing", Severity.CRITICAL)
+            return
+        self._set_mode(FlightMode.LAND, "position loss failsafe")
+        self._emit(EventKind.FAILSAFE, "Position estimate lost: failsafe LAND", Severity.CRITICAL)
+        self._plan(FlightMode.LAND, self._params.takeoff_alt_m)
 
     def _mission_progress(self) -> None:
         nav = self._nav

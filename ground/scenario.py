@@ -37,6 +37,16 @@ class PlantChange:
 
 
 @dataclass(frozen=True)
+class SensorFault:
+    """A sensor fault from t_s (after the mission start): the sim's schedule entry (sim/faults.py)."""
+
+    t_s: float = field(metadata={"min": 0.0})
+    unit: Literal["gps", "mag", "baro", "accel", "gyro"] = "gps"
+    kind: Literal["ok", "off", "stuck", "garbage", "wrong"] = "ok"
+    value: float | None = None       # WRONG's size: gps jump north (m), mag disturbance (G), baro offset (m)
+
+
+@dataclass(frozen=True)
 class AxisValues:
     """One number per axis (m s or rad s for IAE, m or rad for errors); null = not judged."""
 
@@ -87,6 +97,7 @@ class Scenario:
     start_at_s: float = field(default=3.0, metadata={"min": 0.0})   # sim time of the mission start
     faults: tuple[FaultEvent, ...] = ()
     plant_changes: tuple[PlantChange, ...] = ()
+    sensor_faults: tuple[SensorFault, ...] = ()
     expectations: Expectations = Expectations()
     paper: PaperTable = PaperTable()
     source: str = ""                    # set by load_scenario: the file it came from
@@ -124,6 +135,10 @@ def sim_schedule_yaml(scn: Scenario) -> str:
         lines.append("plant_changes:")
         lines += [f"  - {{t_s: {scn.start_at_s + c.t_s!r}, mass_scale: {c.mass_scale!r}, "
                   f"inertia_scale: {c.inertia_scale!r}}}" for c in scn.plant_changes]
+    if scn.sensor_faults:
+        lines.append("sensor_faults:")
+        lines += [f"  - {{t_s: {scn.start_at_s + f.t_s!r}, unit: {f.unit}, kind: {f.kind}"
+                  + (f", value: {f.value!r}}}" if f.value is not None else "}") for f in scn.sensor_faults]
     return "\n".join(lines) + "\n"
 
 

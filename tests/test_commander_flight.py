@@ -293,3 +293,45 @@ def test_forced_disarm_in_the_air_and_landed_detection_of_the_fall():
     assert warn[0].severity is Severity.WARNING and "forced" in warn[0].text
     out = veh.run(1.5)                                 # on the ground for > trigger time
     assert out.landed_state is LandedState.ON_GROUND
+
+
+class PositionLossVehicle(Vehicle):
+    """The ideal vehicle whose estimate can be declared invalid (the EKF past EKF_POS_ACC_MAX)."""
+
+    valid = True
+
+    def estimate(self):
+        e = super().estimate()
+        e.valid = self.valid
+        return e
+
+
+def test_position_loss_in_the_air_lands_once_and_keeps_landing():
+    c = Commander(FlightParams(), ORIGIN, HOVER_N)
+    c.set_hil_connected(True)
+    veh = PositionLossVehicle(c)
+    veh.step()
+    assert c.arm().ok and c.takeoff(2.0).ok
+    veh.run(4.0)
+    assert c.mode is FlightMode.TAKEOFF and veh.p[2] < -1.9
+    veh.valid = False
+    veh.run(0.1)
+    assert c.mode is FlightMode.LAND
+    lost = veh.kinds(EventKind.FAILSAFE)
+    assert [e.text for e in lost] == ["Position estimate lost: failsafe LAND"]
+    assert lost[0].severity is Severity.CRITICAL
+    veh.run(1.0)
+    veh.valid = True
+    veh.run(0.1)
+    assert c.mode is FlightMode.LAND and veh.kinds(EventKind.FAILSAFE)[-1].text == "Position estimate valid again"
+    veh.run(10.0)
+    assert not c.armed and veh.p[2] == 0.0
+
+
+def test_position_loss_on_the_ground_does_nothing():
+    c = Commander(FlightParams(), ORIGIN, HOVER_N)
+    c.set_hil_connected(True)
+    veh = PositionLossVehicle(c)
+    veh.valid = False
+    veh.run(1.0)
+    assert not veh.kinds(EventKind.FAILSAFE) and c.mode is not FlightMode.LAND
