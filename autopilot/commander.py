@@ -40,7 +40,7 @@ Landed state: ON_GROUND -> TAKEOFF when armed in TAKEOFF/MISSION; TAKEOFF ->
 IN_AIR after climbing LNDMC_TKO_ALT; IN_AIR <-> LANDING while the plan is a
 landing descent; any airborne state -> ON_GROUND when thrust < LNDMC_THR_FRAC x
 hover, |v_z| < LNDMC_Z_VEL_MAX and |v_xy| < LNDMC_XY_VEL_MAX held LNDMC_TRIG_TIME
-(low speed covers "not descending"). Touchdown makes the rotors idle; in a
+(low speed covers "not descending"; |v_xy| only while the estimate is valid). Touchdown makes the rotors idle; in a
 landing plan (LAND, RTL, a mission's LAND) the vehicle disarms COM_DISARM_LAND
 after it.
 
@@ -415,8 +415,10 @@ class Commander:
 
     def _detect_landing(self, est: StateEstimate, thrust_n: float) -> None:
         p, v = self._params, est.v_W_m_s
-        candidate = (thrust_n < self._land_thrust_n
-                     and abs(v[2]) < p.land_max_vz_m_s and math.hypot(v[0], v[1]) < p.land_max_vxy_m_s)
+        # An invalid estimate's horizontal speed means nothing (dead-reckoning drift): then
+        # thrust and vertical speed decide alone.
+        candidate = (thrust_n < self._land_thrust_n and abs(v[2]) < p.land_max_vz_m_s
+                     and (not est.valid or math.hypot(v[0], v[1]) < p.land_max_vxy_m_s))
         if not candidate:
             self._candidate_since = None
         elif self._candidate_since is None:

@@ -19,6 +19,8 @@ m s): the estimate (what LOCAL_POSITION_NED carries) minus the truth expressed i
 estimator's frame: N, E about its origin (the mean of its first GPS fixes, so the
 origin's own averaging error is not counted as an estimate error), D from the start (both
 sensor estimators take their height from the baro, relative to where they started).
+The N, E errors against truth about the sim's home (LOCAL_POSITION_NED beside
+HIL_STATE_QUATERNION as they are, the origin's error included) are printed below the table.
 
     python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|truth]
         [--faults task1|none] [--plant-change task3] [--gains FILE] [--set NAME=VALUE ...]
@@ -132,7 +134,8 @@ def fly(job: Job) -> Result:
                 home = sim.sensors.origin
                 n, e, _ = vehicle.estimator.origin.to_ned(home.lat_deg, home.lon_deg, home.alt_m)
                 home_in_est = (n, e, 0.0)
-            est_rows.append((t, *np.subtract(est.p_W_m, np.add(truth.p_W_m, home_in_est))))
+            dp = np.subtract(est.p_W_m, truth.p_W_m)
+            est_rows.append((t, dp[0] - home_in_est[0], dp[1] - home_in_est[1], dp[2], dp[0], dp[1]))
         sim.advance(sim.command_from_controls(controls[:6], bool(mode & armed_bit)))
     a = np.array(rows)
     t = a[:, 0]
@@ -141,7 +144,8 @@ def fly(job: Job) -> Result:
     last = t >= t[-1] - 5.0
     out = vehicle._out
     e = np.array(est_rows)
-    est_iae = {ax: float(np.trapezoid(np.abs(e[:, i + 1]), e[:, 0])) for i, ax in enumerate(EST_AXES)}
+    est_iae = {ax: float(np.trapezoid(np.abs(e[:, i + 1]), e[:, 0]))
+               for i, ax in enumerate(EST_AXES + ("est_n_home", "est_e_home"))}
     return Result(job.seed, iae, max_abs, float(np.mean(a[last, 6])), est_iae, sim.plant.crashed,
                   f"{out.mission_current}/{out.mission_total}")
 
@@ -201,6 +205,9 @@ def main(argv=None) -> int:
     print("worst: " + " ".join(f"{a} {worst[a]:.3f}" for a in AXES))
     print("estimate error, worst: " + " ".join(f"{a} {max(r.est_iae[a] for r in results):.3f}"
                                                for a in EST_AXES))
+    home = [(r.est_iae["est_n_home"], r.est_iae["est_e_home"]) for r in results]
+    print("estimate N, E against truth about the sim's home (the origin's error included): "
+          + ", ".join(f"{n:.2f}/{e:.2f}" for n, e in home))
     print(f"task1_worst_y_iae={worst['y']:.3f}")
     return 0
 

@@ -137,7 +137,8 @@ def sim_schedule_yaml(scn: Scenario) -> str:
                   f"inertia_scale: {c.inertia_scale!r}}}" for c in scn.plant_changes]
     if scn.sensor_faults:
         lines.append("sensor_faults:")
-        lines += [f"  - {{t_s: {scn.start_at_s + f.t_s!r}, unit: {f.unit}, kind: {f.kind}"
+        # Quoted: YAML 1.1 reads a bare off as false.
+        lines += [f"  - {{t_s: {scn.start_at_s + f.t_s!r}, unit: {f.unit}, kind: \"{f.kind}\""
                   + (f", value: {f.value!r}}}" if f.value is not None else "}") for f in scn.sensor_faults]
     return "\n".join(lines) + "\n"
 

@@ -11,7 +11,8 @@ File format:
       - {t_s: 15.0, motor: 1, loss: 0.95}
     plant_changes:   # optional; scales of the airframe file's mass and inertia
       - {t_s: 10.0, mass_scale: 1.2, inertia_scale: 1.2}
-    sensor_faults:   # optional; unit gps|mag|baro|accel|gyro, kind ok|off|stuck|garbage|wrong
+    sensor_faults:   # optional; unit gps|mag|baro|accel|gyro, kind ok|"off"|stuck|garbage|wrong
+                     # ("off" quoted: YAML reads a bare off as false)
       - {t_s: 20.0, unit: gps, kind: wrong, value: 10.0}   # value: the WRONG magnitude
                      # (gps: jump north, m; mag: disturbance, G; baro: offset, m), see sim/sensors.py
 

@@ -79,6 +79,7 @@ class EstimatorConfig:
     cov_period_s: float = _c(0.0, 0.1)
     init_tilt_sigma_deg: float = _c(0.01, 30.0)
     init_yaw_sigma_deg: float = _c(0.1, 180.0)
+    accel_bias_prior_sigma_m_s2: float = _c(0.001, 2.0)
     gyro_noise_rad_s_rthz: float = _p("EKF_GYR_NOISE", 1e-6, 0.1, "rad/s/rtHz",
                                       "gyro white noise density")
     imu_accel_noise_m_s2_rthz: float = _p("EKF_ACC_NOISE", 1e-5, 1.0, "m/s^2/rtHz",

@@ -110,6 +110,7 @@ class ErrorStateEkf:
         self._baro_same_s = 0.0
         self.baro_stuck = False
         self._gps_msg_usec: int | None = None
+        self._gps_ahead: GpsSample | None = None
         self._last_gps_usec: int | None = None
         self.q = (1.0, 0.0, 0.0, 0.0)
         self._R = _rot(self.q)
@@ -180,8 +181,15 @@ class ErrorStateEkf:
         dt = min((t - last) * 1e-6, _MAX_DT_S)
         if not self._att_init:
             self._accumulate_init(s, dt)
+            if s.baro_fresh and self._origin is None:     # the baro reference averages from t = 0
+                self._baro_sum += pressure_altitude_m(s.abs_pressure_hpa)
+                self._baro_n += 1
             return
         self._predict_mean(s.gyro_B_rad_s, s.accel_B_m_s2, dt)
+        ahead = self._gps_ahead
+        if ahead is not None and ahead.time_usec <= t:
+            self._gps_ahead = None
+            self._on_fix(ahead)
         if s.mag_fresh:
             self._measure_heading(s.mag_B_gauss)
         if s.baro_fresh:
@@ -190,11 +198,22 @@ class ErrorStateEkf:
             self._filter_update()
 
     def on_gps(self, g: GpsSample) -> None:
+        """A fix stamped ahead of the IMU (HIL_GPS before its HIL_SENSOR in one datagram) is
+        held until the mean reaches its time, so it is compared with the state it measured."""
         c = self.config
         if g.fix_type < c.gps_min_fix_type or self._t_usec is None or g.time_usec == self._gps_msg_usec:
             return
         self._gps_msg_usec = g.time_usec
+        if g.time_usec > self._t_usec and self._att_init:
+            self._gps_ahead = g
+            return
+        self._on_fix(g)
+
+    def _on_fix(self, g: GpsSample) -> None:
+        c = self.config
         if not self._att_init:
+            if self._origin is None:           # the vehicle sits at home: fixes count already
+                self._collect_origin(g)
             return
         vn, ve, vd = g.vel_N_m_s
         sv2 = c.gps_vel_sigma_m_s ** 2
@@ -447,9 +466,8 @@ class ErrorStateEkf:
             self._baro_same_s = 0.0
         self._baro_last = h_m
         if self._origin is None:
-            if self._origin_n > 0:
-                self._baro_sum += h_m
-                self._baro_n += 1
+            self._baro_sum += h_m
+            self._baro_n += 1
             return
         if self.baro_stuck:
             return
@@ -505,7 +523,7 @@ class ErrorStateEkf:
         yaw = math.radians(c.init_yaw_sigma_deg if m else 180.0) ** 2
         sbg = (c.gyro_bias_max_rad_s / 10.0 if still else c.gyro_bias_max_rad_s) ** 2
         diag = ([tilt, tilt, yaw] + [c.init_vel_sigma_m_s ** 2] * 3 + [c.init_pos_sigma_m ** 2] * 3
-                + [sbg] * 3 + [c.init_accel_bias_sigma_m_s2 ** 2] * 3)
+                + [sbg] * 3 + [c.accel_bias_prior_sigma_m_s2 ** 2] * 3)
         self.P = np.diag(np.array(diag))
         self._att_init = True
 
@@ -523,7 +541,7 @@ class ErrorStateEkf:
         if self._baro_n:
             self._baro_ref_m = self._baro_sum / self._baro_n
         # The vehicle sat still at home while the fixes were averaged: it is at the origin,
-        # known as well as the mean of n fixes is; the baro offset is as uncertain as the height.
+        # known as well as the mean of n fixes is.
         root_n = math.sqrt(n)
         self.p = [0.0, 0.0, 0.0]
         self._gps_hgt_offset_m = 0.0      # the origin is the GPS mean where p_D = 0

@@ -54,6 +54,8 @@ pos_valid_timeout_s: 5.0
 cov_period_s: 0.01                 # covariance predicted on the IMU deltas at 100 Hz (as EKF2)
 init_tilt_sigma_deg: 1.0           # levelled from gravity on the ground (accel bias 0.05 -> 0.3 deg)
 init_yaw_sigma_deg: 5.0
+accel_bias_prior_sigma_m_s2: 0.03  # uniform +-0.05 has sigma 0.029: the horizontal bias is barely
+                                   # observable in level flight, so the prior decides much of the tilt
 gyro_noise_rad_s_rthz: 0.0003
 imu_accel_noise_m_s2_rthz: 0.005
 gyro_bias_rw_rad_s2_rthz: 0.00001

@@ -1,0 +1,19 @@
+# GPS lost for good in hover (issue 16): the EKF dead-reckons with a growing horizontal
+# accuracy; once it passes EKF_POS_ACC_MAX (5 m) the estimate is invalid and the
+# commander's position-loss failsafe lands the vehicle (STATUSTEXT "Position estimate
+# lost: failsafe LAND"), which then disarms on the ground.
+name: ekf_gps_lost_lands
+description: "Hover at 3 m; GPS off from 5 s on; EKF accuracy -> position-loss failsafe -> LAND"
+mission: ../missions/task4_hold.yaml
+duration_s: 55.0
+run_s: 56.0
+controller: at2fbc
+estimator: ekf
+model: rigid
+noise: true
+seed: 1
+initial_yaw_rad: 0.2
+sensor_faults:
+  - {t_s: 5.0, unit: gps, kind: "off"}
+expectations:   # MEASURED_LANDS
+  no_crash: true
