@@ -3,8 +3,8 @@
 Sensors as the sim's defaults (test_est_synthetic.py). Measured, seed 1, errors from
 the end of the 3 s on-ground start, with test_est_synthetic.errors (truth expressed in
 the estimator's own frame):
-  rectangle: tilt RMS 0.55 deg (the accelerometer bias, 0.3 deg, is unobservable),
-  yaw RMS 0.18 deg, horizontal position RMS 0.07 m, velocity RMS 0.03 m/s.
+  rectangle: tilt RMS 0.34 deg (the accelerometer bias, 0.3 deg, is barely observable),
+  yaw RMS 0.16 deg, horizontal position RMS 0.07 m, velocity RMS 0.03 m/s.
 The fault cases each say what they measured.
 """
 import ast
@@ -107,7 +107,7 @@ def test_covariance_stays_symmetric_and_positive_definite_over_a_long_run():
 
 
 def test_a_15_rad_s_spin_in_hover():
-    """Measured (seed 1), once spinning: attitude error max 1.1 deg (yaw 1.0, tilt 0.4 deg),
+    """Measured (seed 1), once spinning: attitude error max 1.2 deg (yaw 1.1, tilt 0.3 deg),
     position error max 0.12 m."""
     rec = recording("spin")
     est, out = run(rec)
@@ -138,7 +138,7 @@ def nees_series(est_factory, rec, t_from_s):
 
 
 def test_gps_lost_for_10_s_in_hover_dead_reckons_within_its_accuracy():
-    """Measured, seeds 1-10: horizontal error after 10 s without GPS 0.41-1.36 m, NEES there
+    """Measured, seeds 1-10: horizontal error after 10 s without GPS 0.42-1.33 m, NEES there
     0.2-2.3; the run's mean NEES 0.6-3.7, 2.0 over the ten seeds (2 dof: expected 2)."""
     t0 = REST_S + 8.0
     chi2_2_95 = 5.99
@@ -198,7 +198,7 @@ def test_a_persistent_gps_jump_is_reset_to_and_told():
 
 def test_mag_interference_is_gated():
     """A 0.15 G east disturbance (27 deg of heading) for 10 s in hover: rejected, yaw error
-    < 5 deg (measured 0.24 deg)."""
+    < 5 deg (measured 0.27 deg)."""
     rec = recording("hover")
     t0, t1 = REST_S + 8.0, REST_S + 18.0
     sensors = [dataclasses.replace(s, mag_B_gauss=tuple(np.add(s.mag_B_gauss, (0.0, 0.15, 0.0))))
@@ -261,3 +261,76 @@ def test_the_filter_calls_no_blas_and_no_numpy_transcendentals():
     bad += [n.lineno for n in ast.walk(tree) if isinstance(n, ast.Attribute) and n.attr in {"dot", "matmul"}]
     assert not bad, bad
     assert len(CHANNELS) == 8 and BARO == CHANNELS.index("baro")
+
+
+def fly_spinning_plant(rate_rad_s=SPIN_RAD_S, seed=1):
+    """The sim's rigid plant and sensor models, the vehicle held level at 3 m and spun up to
+    ``rate_rad_s`` (yaw drag fed forward) by a test-side controller on TRUTH, while the EKF
+    runs on the sensors: hover from t = 0 (the filter initialises in the air), spin-up over
+    4-6 s, held to 14 s. Returns per 4 ms step (t, q_est, q_true, p_est - p_true, omega_z)."""
+    from autopilot.allocation import Allocator
+    from autopilot.topics import GpsSample as Gps, SensorSample as Sensor, Wrench
+    from mqshared.airframe import load_airframe
+    from mqshared.rotations import rotate_world_to_body
+    from sim.config import load_sim_config
+    from sim.physics.plant import make_plant
+    from sim.sensors import SensorSuite
+    af = load_airframe("configs/airframes/modified_quadrotor.yaml")
+    sim = load_sim_config("configs/sim/default.yaml")
+    suite = SensorSuite(sim.sensors, sim.home, np.random.default_rng(seed))
+    alloc = Allocator(load_airframe("configs/autopilot/nominal_airframe.yaml"))
+    plant = make_plant("rigid", af, 0.001)
+    m, g = af.mass_kg, af.gravity_m_s2
+    ix, iy, iz = af.inertia_kg_m2
+    w_hover = alloc.allocate(Wrench(m * g, 0.0, 0.0, 0.0)).w_cmd_rad_s
+    plant.reset(p_W_m=(0.0, 0.0, -3.0), rotor_speed_rad_s=w_hover)
+    est = make_estimator("ekf", CFG)
+    rows, cmd = [], w_hover
+    for k in range(round(14.0 / 0.004)):
+        usec = k * 4000
+        tr = plant.truth()
+        s, fix = suite.sample(tr, usec)
+        est.on_sensor(Sensor(usec, s.accel_B_m_s2, s.gyro_B_rad_s, s.mag_B_gauss, s.abs_pressure_hpa,
+                             s.pressure_alt_m, s.temperature_degc, True, s.mag_fresh, s.baro_fresh))
+        if fix is not None:
+            est.on_gps(Gps(usec, fix.lat_e7 * 1e-7, fix.lon_e7 * 1e-7, fix.alt_mm * 1e-3,
+                           (fix.vn_cm_s * 1e-2, fix.ve_cm_s * 1e-2, fix.vd_cm_s * 1e-2),
+                           fix.eph_cm * 1e-2, fix.epv_cm * 1e-2, 3, fix.satellites_visible))
+        e = est.estimate()
+        t = usec * 1e-6
+        if e is not None and est.origin is not None:
+            lat, lon, alt = suite.origin.to_geodetic(*tr.p_W_m)
+            p_true = est.origin.to_ned(lat, lon, alt)
+            rows.append((t, e.q_WB, tr.q_WB, np.subtract(e.p_W_m, p_true), tr.omega_B_rad_s[2], p_true[2]))
+        # Test-side control on truth: level (gravity direction in the body), height, yaw rate.
+        dx, dy, _ = rotate_world_to_body(tr.q_WB, (0.0, 0.0, 1.0))
+        wx, wy, wz = tr.omega_B_rad_s
+        r_ref = rate_rad_s * min(1.0, max(0.0, (t - 4.0) / 2.0))
+        thrust = m * (g + 4.0 * (tr.p_W_m[2] + 3.0) + 3.0 * tr.v_W_m_s[2])
+        wrench = Wrench(thrust, ix * (40.0 * dy - 12.0 * wx), iy * (-40.0 * dx - 12.0 * wy),
+                        iz * 8.0 * (r_ref - wz) + af.angular_drag_n_m_s_rad[2] * wz)
+        cmd = alloc.allocate(wrench).w_cmd_rad_s
+        for _ in range(4):
+            plant.step(cmd)
+        assert not plant.crashed, plant.crash_reason
+    return rows
+
+
+def test_the_sim_plant_spinning_at_15_rad_s_in_hover():
+    """Measured (seed 1), 8-14 s at 15 rad/s: attitude error max 0.60 deg, position
+    error max 0.07 m (N, E in the filter's frame; D against its start height). The sim's
+    gyro does not saturate (real ones: +-2000 deg/s = 35 rad/s); the magnetometer is sampled
+    with the IMU, so there is no relative delay to compensate."""
+    rows = fly_spinning_plant()
+    t = np.array([r[0] for r in rows])
+    spin = t >= 8.0
+    q_est = np.array([r[1] for r in rows])[spin]
+    q_true = np.array([r[2] for r in rows])[spin]
+    rate = np.array([r[4] for r in rows])[spin]
+    dp = np.array([r[3] for r in rows])
+    dp[:, 2] -= dp[0, 2]                       # the baro's zero is the height where it started
+    dp = dp[spin]
+    ang = np.degrees(2.0 * np.arccos(np.clip(np.abs(np.sum(q_est * q_true, axis=1)), 0.0, 1.0)))
+    err = np.linalg.norm(dp, axis=1)
+    assert abs(rate - SPIN_RAD_S).max() < 0.5, (rate.min(), rate.max())
+    assert ang.max() < 2.0 and err.max() < 0.3, (ang.max(), err.max(), np.abs(dp).max(axis=0))
