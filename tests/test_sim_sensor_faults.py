@@ -142,3 +142,12 @@ def test_schedule_entries(tmp_path):
     sim = make_sim(bad)
     readings(sim, 0.2)
     assert any("accel off is not simulated" in text for _, text in sim.notices)
+
+
+def test_a_scenarios_sensor_faults_reach_the_sims_schedule(tmp_path):
+    from ground.scenario import load_scenario, sim_schedule_yaml
+    scn, _ = load_scenario("configs/scenarios/ekf_gps_loss_10s.yaml")
+    f = tmp_path / "faults.yaml"
+    f.write_text(sim_schedule_yaml(scn))
+    got = load_fault_schedule(f).sensor_faults
+    assert got == (SensorFault(scn.start_at_s + 10.0, "gps", "off"), SensorFault(scn.start_at_s + 20.0, "gps", "ok"))

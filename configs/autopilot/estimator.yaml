@@ -46,8 +46,10 @@ gate_reset_count: 10               # rejections in a row (1 s of GPS, 0.2 s of b
 pos_valid_timeout_s: 5.0
 
 # The error-state EKF (--estimator ekf, autopilot/estimation/eskf.py). It also reads
-# gravity, init_time_s, origin_fixes, gps_min_fix_type, init_*_sigma, mag_declination,
-# gyro_bias_max, the GPS and baro sigmas, innov_gate_sigma and pos_valid_timeout_s above.
+# gravity, init_time_s, origin_fixes, gps_min_fix_type, init_pos_sigma, init_vel_sigma,
+# att_converged_deg, mag_declination, gyro_bias_max, the GPS and baro sigmas,
+# innov_gate_sigma and pos_valid_timeout_s above; the rest above is the complementary
+# filter's (--estimator complementary).
 # Noise densities are the sim's white noise times sqrt(dt): gyro 0.003 rad/s at 250 Hz
 # = 1.9e-4 rad/s/rtHz, accel 0.05 m/s^2 -> 3.2e-3 m/s^2/rtHz; both rounded up for
 # the motor-vibration-free but discretised model.
