@@ -5,8 +5,8 @@
 name: ekf_gps_lost_lands
 description: "Hover at 3 m; GPS off from 5 s on; EKF accuracy -> position-loss failsafe -> LAND"
 mission: ../missions/task4_hold.yaml
-duration_s: 55.0
-run_s: 56.0
+duration_s: 30.0
+run_s: 40.0
 controller: at2fbc
 estimator: ekf
 model: rigid
@@ -15,5 +15,8 @@ seed: 1
 initial_yaw_rad: 0.2
 sensor_faults:
   - {t_s: 5.0, unit: gps, kind: "off"}
-expectations:   # MEASURED_LANDS
+expectations:   # measured 2026-12-20: the failsafe at 17 s after the start (accuracy 5 m; true
+  # drift then ~4 m, 12 m by the touchdown at 27 s), disarmed at 32 s. The window ends before
+  # the disarm: the reference stops with it. Claims beyond no_crash are in the STATUSTEXT
+  # and tests/test_commander_flight.py (position loss -> LAND once, landing kept).
   no_crash: true

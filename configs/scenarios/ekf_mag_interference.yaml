@@ -14,6 +14,6 @@ initial_yaw_rad: 0.2
 sensor_faults:
   - {t_s: 10.0, unit: mag, kind: wrong, value: 0.15}
   - {t_s: 20.0, unit: mag, kind: ok}
-expectations:   # MEASURED_MAG; 5 deg = 0.0873 rad
+expectations:   # measured 2026-12-20: max |psi error| 0.0097 rad (0.56 deg); 5 deg = 0.0873 rad
   no_crash: true
   max_error: {psi: 0.0873}
