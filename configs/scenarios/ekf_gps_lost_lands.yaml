@@ -15,8 +15,9 @@ seed: 1
 initial_yaw_rad: 0.2
 sensor_faults:
   - {t_s: 5.0, unit: gps, kind: "off"}
-expectations:   # measured 2026-12-20: the failsafe at 17 s after the start (accuracy 5 m; true
-  # drift then ~4 m, 12 m by the touchdown at 27 s), disarmed at 32 s. The window ends before
+expectations:   # measured 2026-12-20: the failsafe 20 s after the start, 15 s after the loss
+  # (accuracy 5 m; true drift then 4.2 m, 11.7 m when it reached the ground at 27 s),
+  # touchdown detected at 30 s, disarmed at 32 s. The window ends before
   # the disarm: the reference stops with it. Claims beyond no_crash are in the STATUSTEXT
   # and tests/test_commander_flight.py (position loss -> LAND once, landing kept).
   no_crash: true
