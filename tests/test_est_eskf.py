@@ -334,3 +334,11 @@ def test_the_sim_plant_spinning_at_15_rad_s_in_hover():
     err = np.linalg.norm(dp, axis=1)
     assert abs(rate - SPIN_RAD_S).max() < 0.5, (rate.min(), rate.max())
     assert ang.max() < 2.0 and err.max() < 0.3, (ang.max(), err.max(), np.abs(dp).max(axis=0))
+
+
+def test_health_says_what_is_missing():
+    rec = recording("hover", gps_off=((REST_S + 5.0, math.inf),))
+    est, _ = run(rec)
+    h = est.health()
+    assert not h.vel_horiz_ok and not h.pos_horiz_ok and h.pos_vert_ok and h.vel_vert_ok
+    assert h.pos_horiz_accuracy_m > 1.0 and not est.ready and not est.estimate().valid

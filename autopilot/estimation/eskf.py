@@ -252,11 +252,13 @@ class ErrorStateEkf:
         gps_age = (None if self._last_gps_usec is None
                    else (self._t_usec - self._last_gps_usec) * 1e-6)
         gps_ok = gps_age is not None and gps_age <= c.pos_valid_timeout_s
+        baro_ok = self._baro_ref_m is not None and not self.baro_stuck
         r = self.test_ratio
         return EstimatorHealth(
             time_usec=self._t_usec,
             attitude_ok=math.sqrt(P[0, 0] + P[1, 1]) < math.radians(c.att_converged_deg),
-            vel_horiz_ok=gps_ok, vel_vert_ok=True, pos_horiz_ok=self.ready, pos_vert_ok=True,
+            vel_horiz_ok=gps_ok, vel_vert_ok=gps_ok or baro_ok, pos_horiz_ok=self.ready,
+            pos_vert_ok=baro_ok or gps_ok,
             gps_glitch=self._reject_since[GPS_PN] is not None or self._reject_since[GPS_PE] is not None,
             baro_fault=self.baro_stuck,
             mag_fault=self._reject_since[MAG] is not None,
