@@ -7,8 +7,9 @@ and times the replay: on_sensor every step, on_gps when a fix came, estimate() e
 step (the controller's call) and health() every 25th step (the 10 Hz telemetry).
 Amortised = total time / steps, so the 100 Hz covariance prediction and the
 fusions are spread over the steps they serve. The machine is shared: the replay is
-repeated and the median is printed with the range.
-LAST line: ``ekf_step_us=<median amortised us per step, error-state EKF>``.
+repeated and the medians are printed with their ranges, wall and CPU time (the
+process's own, time.process_time: what a loaded machine inflates least).
+LAST line: ``ekf_step_us=<median amortised CPU us per step, error-state EKF>``.
 
     python bench/ekf_step.py [--repeat 5] [--seconds 33]
 """
@@ -68,13 +69,13 @@ def record_stream(seconds: float) -> list:
     return stream
 
 
-def replay_us(name: str, stream: list) -> float:
-    """Amortised microseconds per step of one replay into a fresh estimator."""
+def replay_us(name: str, stream: list) -> tuple[float, float]:
+    """Amortised (wall, CPU) microseconds per step of one replay into a fresh estimator."""
     est = make_estimator(name, load_estimator_config(CONFIG))
     health = getattr(est, "health", lambda: None)
-    clock = time.perf_counter_ns
+    clock, cpu = time.perf_counter_ns, time.process_time_ns
     steps = 0
-    t0 = clock()
+    t0, c0 = clock(), cpu()
     for m in stream:
         if isinstance(m, GpsSample):
             est.on_gps(m)
@@ -84,7 +85,7 @@ def replay_us(name: str, stream: list) -> float:
         if steps % 25 == 0:
             health()
         steps += 1
-    return (clock() - t0) * 1e-3 / steps
+    return (clock() - t0) * 1e-3 / steps, (cpu() - c0) * 1e-3 / steps
 
 
 def main(argv=None) -> int:
@@ -99,8 +100,10 @@ def main(argv=None) -> int:
     medians = {}
     for name in ("complementary", "ekf"):
         runs = [replay_us(name, stream) for _ in range(args.repeat)]
-        medians[name] = statistics.median(runs)
-        print(f"{name:>13}: {medians[name]:6.1f} us/step amortised (range {min(runs):.1f}-{max(runs):.1f})")
+        wall, cpu = [w for w, _ in runs], [c for _, c in runs]
+        medians[name] = statistics.median(cpu)
+        print(f"{name:>13}: {statistics.median(wall):6.1f} us/step wall (range {min(wall):.1f}-{max(wall):.1f}), "
+              f"{medians[name]:6.1f} CPU (range {min(cpu):.1f}-{max(cpu):.1f})")
     print(f"ekf_step_us={medians['ekf']:.1f}")
     return 0
 

@@ -295,12 +295,14 @@ class ErrorStateEkf:
         self.q = (nw * s, nx * s, ny * s, nz * s)
         R0 = self._R
         R1 = self._R = _rot(self.q)
-        # Mean rotation over the step (first order in |omega dt|).
-        Rm = [0.5 * (a + b) for a, b in zip(R0, R1)]
+        # Mean rotation over the step (first order in |omega dt|), and its integral.
+        hdt = 0.5 * dt
+        self._acc_R = [s + (a + b) * hdt for s, a, b in zip(self._acc_R, R0, R1)]
+        m00, m01, m02, m10, m11, m12, m20, m21, m22 = [0.5 * (a + b) for a, b in zip(R0, R1)]
         fx, fy, fz = accel[0] - ba[0], accel[1] - ba[1], accel[2] - ba[2]
-        ax = Rm[0] * fx + Rm[1] * fy + Rm[2] * fz
-        ay = Rm[3] * fx + Rm[4] * fy + Rm[5] * fz
-        az = Rm[6] * fx + Rm[7] * fy + Rm[8] * fz
+        ax = m00 * fx + m01 * fy + m02 * fz
+        ay = m10 * fx + m11 * fy + m12 * fz
+        az = m20 * fx + m21 * fy + m22 * fz
         v, p = self.v, self.p
         g = self.config.gravity_m_s2
         dvx, dvy, dvz = ax * dt, ay * dt, (az + g) * dt
@@ -310,9 +312,6 @@ class ErrorStateEkf:
         v[0] += dvx
         v[1] += dvy
         v[2] += dvz
-        acc = self._acc_R
-        for i in range(9):
-            acc[i] += Rm[i] * dt
         f = self._acc_f
         f[0] += ax * dt
         f[1] += ay * dt
