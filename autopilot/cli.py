@@ -31,7 +31,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--gcs-listen", default=f"{LOOPBACK}:{AUTOPILOT_GCS_PORT}",
                    help="where ground tools reach the vehicle (HOST:PORT)")
     p.add_argument("--controller", default="at2fbc", choices=CONTROLLERS)
-    p.add_argument("--estimator", default=DEFAULT_ESTIMATOR, choices=ESTIMATORS)
+    p.add_argument("--estimator", default=DEFAULT_ESTIMATOR, choices=ESTIMATORS,
+                   help="ekf: the error-state EKF on the sensors (default); complementary: the earlier "
+                        "cascade, a baseline; truth: HIL_STATE_QUATERNION")
     p.add_argument("--rate", type=float, default=250.0, help="control rate in sim Hz (default 250)")
     p.add_argument("--airframe", help="nominal airframe YAML (default configs/autopilot/nominal_airframe.yaml)")
     p.add_argument("--gains", help="controller gains YAML (default configs/controllers/<controller>.yaml)")

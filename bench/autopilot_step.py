@@ -15,7 +15,7 @@ wrappers add ~0.1 us per timed call). The machine is shared, so the flight is
 repeated and each repeat's medians are printed with their range.
 LAST line: ``autopilot_step_us=<median over repeats of the per-step median>``.
 
-    python bench/autopilot_step.py [--steps 3000] [--repeat 5] [--estimator ekf|truth]
+    python bench/autopilot_step.py [--steps 3000] [--repeat 5] [--estimator ekf|complementary|truth]
 """
 from __future__ import annotations
 
@@ -116,7 +116,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=3000, help="HIL periods per flight (4 ms each)")
     ap.add_argument("--repeat", type=int, default=5)
-    ap.add_argument("--estimator", choices=("ekf", "truth"), default="ekf")
+    ap.add_argument("--estimator", choices=("ekf", "complementary", "truth"), default="ekf")
     args = ap.parse_args()
     if args.steps < 1000 or args.repeat < 1:
         print("need --steps >= 1000 (autostart is at 3 s) and --repeat >= 1", file=sys.stderr)

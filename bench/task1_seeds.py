@@ -22,7 +22,7 @@ sensor estimators take their height from the baro, relative to where they starte
 The N, E errors against truth about the sim's home (LOCAL_POSITION_NED beside
 HIL_STATE_QUATERNION as they are, the origin's error included) are printed below the table.
 
-    python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|truth]
+    python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|complementary|truth]
         [--faults task1|none] [--plant-change task3] [--gains FILE] [--set NAME=VALUE ...]
 
 Seeds run two at a time (2 cores). LAST line: ``task1_worst_y_iae=<max over seeds>``.
