@@ -342,3 +342,22 @@ def test_health_says_what_is_missing():
     h = est.health()
     assert not h.vel_horiz_ok and not h.pos_horiz_ok and h.pos_vert_ok and h.vel_vert_ok
     assert h.pos_horiz_accuracy_m > 1.0 and not est.ready and not est.estimate().valid
+
+
+def test_garbage_gps_is_never_reset_to():
+    """Fixes scattered +-500 m for 10 s: all rejected, no reset (each jump differs from the
+    last), the filter dead-reckons and takes the GPS back after."""
+    rec = recording("hover")
+    t0 = REST_S + 8.0
+    rng = np.random.default_rng(7)
+    gps = {}
+    for k, g in rec.gps.items():
+        if t0 <= rec.truth.t_s[k] < t0 + 10.0:
+            n, e, d = HOME.to_ned(g.lat_deg, g.lon_deg, g.alt_msl_m)
+            lat, lon, alt = HOME.to_geodetic(*(np.array([n, e, d]) + rng.uniform(-500, 500, 3)))
+            g = dataclasses.replace(g, lat_deg=lat, lon_deg=lon, alt_msl_m=alt)
+        gps[k] = g
+    est, out = run(dataclasses.replace(rec, gps=gps))
+    assert est.resets == 0 and est.rejected[GPS_PN] == 100
+    dp = out["p"][-1, :2] - true_p_in_est_frame(rec, est)[-1, :2]
+    assert np.hypot(*dp) < 0.3, dp

@@ -24,8 +24,9 @@ scalar fusion, chi-square gates, resets after a timeout of rejections):
   time it was sampled and sends it at once (sim/sensors.py).
 - gates: innovation^2 / S against ``innov_gate_sigma``^2 (a chi-square test, 1 dof);
   the test ratio innovation^2 / (gate^2 S) is reported; rejections are counted. A GPS
-  position / velocity / height rejected for ``reset_timeout_s`` is reset to the
-  measurement, and so is the baro height reference; each reset is queued in ``events()`` (the
+  position / velocity / height rejected for ``reset_timeout_s`` with self-consistent
+  innovations (each within the gate of the last: a real jump, not garbage) is reset to
+  the measurement, and so is the baro height reference; each reset is queued in ``events()`` (the
   wiring sends it as STATUSTEXT). The heading is never reset to the magnetometer: a
   disturbed field stays rejected. A baro repeating its value exactly for
   ``baro_stuck_s`` is declared stuck and not fused until it changes.
@@ -130,6 +131,7 @@ class ErrorStateEkf:
         self.rejected = [0] * len(CHANNELS)
         self.accepted = [0] * len(CHANNELS)
         self._reject_since: list[int | None] = [None] * len(CHANNELS)
+        self._last_rejected: list[float | None] = [None] * len(CHANNELS)
         self.resets = 0
         self._events: list[str] = []
         self._est: StateEstimate | None = None
@@ -370,13 +372,18 @@ class ErrorStateEkf:
         for ch, idx, innov, r_var in queue:
             innov -= shift[idx]
             dx = self._fuse(ch, idx, innov, r_var)
+            prev, self._last_rejected[ch] = self._last_rejected[ch], None if dx is not None else innov
             if dx is not None:
                 for i in range(N_STATES):
                     shift[i] += dx[i]
                 continue
-            since = self._reject_since[ch]
-            if ch == MAG or (self._t_usec - since) * 1e-6 < self.config.reset_timeout_s:
+            if ch == MAG:
                 continue                       # the heading is never reset to the magnetometer
+            if prev is not None and abs(innov - prev) > self.config.innov_gate_sigma * math.sqrt(2.0 * r_var):
+                self._reject_since[ch] = self._t_usec   # not the last one's jump again: garbage
+                continue
+            if (self._t_usec - self._reject_since[ch]) * 1e-6 < self.config.reset_timeout_s:
+                continue
             self._reject_since[ch] = None
             self.resets += 1
             if ch == BARO:
