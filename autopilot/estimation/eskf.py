@@ -363,19 +363,20 @@ class ErrorStateEkf:
         """The covariance prediction, then the measurements queued since, in arrival order.
 
         Each innovation was formed when its measurement came (against the nominal state
-        then); what earlier fusions of this update moved its state is taken off it. The
+        then); the error estimate dx that earlier fusions of this update added is taken off
+        it (H = e_idx: dx[idx]), and dx goes into the nominal state once, at the end. The
         error state changes slowly, so a delay of up to ``cov_period_s`` costs nothing.
         """
         self._predict_covariance()
         queue, self._queue = self._queue, []
-        shift = [0.0] * N_STATES
+        if not queue:
+            return
+        dx = np.zeros(N_STATES)
         for ch, idx, innov, r_var in queue:
-            innov -= shift[idx]
-            dx = self._fuse(ch, idx, innov, r_var)
-            prev, self._last_rejected[ch] = self._last_rejected[ch], None if dx is not None else innov
-            if dx is not None:
-                for i in range(N_STATES):
-                    shift[i] += dx[i]
+            innov -= float(dx[idx])
+            fused = self._fuse(ch, idx, innov, r_var, dx)
+            prev, self._last_rejected[ch] = self._last_rejected[ch], None if fused else innov
+            if fused:
                 continue
             if ch == MAG:
                 continue                       # the heading is never reset to the magnetometer
@@ -390,13 +391,15 @@ class ErrorStateEkf:
                 self._baro_ref_m -= innov      # the baro re-referenced to the filter's height
                 self._events.append(f"EKF: baro reference reset by {innov:+.1f} m")
                 continue
-            self._reset_state(idx, innov, r_var)
-            shift[idx] += innov
+            self._reset_state(idx, innov + float(dx[idx]), r_var)
+            dx[idx] = 0.0
             self._events.append(f"EKF: {_RESET_LABEL[ch]} reset by {innov:+.1f} "
                                 f"after {self.config.reset_timeout_s:g} s rejected")
+        self._inject(dx.tolist())
 
-    def _fuse(self, ch: int, idx: int, innov: float, r_var: float) -> list | None:
-        """Fuse one scalar measurement of state idx (H = e_idx); its dx, or None if gated out."""
+    def _fuse(self, ch: int, idx: int, innov: float, r_var: float, dx: np.ndarray) -> bool:
+        """Fuse one scalar measurement of state idx (H = e_idx) into P and the error estimate
+        dx (in place); False if gated out."""
         P = self.P
         PHt = P[:, idx]
         S = PHt[idx] + r_var
@@ -404,15 +407,14 @@ class ErrorStateEkf:
             self.rejected[ch] += 1
             if self._reject_since[ch] is None:
                 self._reject_since[ch] = self._t_usec
-            return None
+            return False
         self.accepted[ch] += 1
         self._reject_since[ch] = None
         # P <- P - PHt PHt^T / S: the product is formed symmetric to the bit.
         inv_s = 1.0 / S
         self.P = P - (PHt[:, None] * PHt[None, :]) * inv_s
-        dx = (PHt * (innov * inv_s)).tolist()
-        self._inject(dx)
-        return dx
+        dx += PHt * (innov * inv_s)
+        return True
 
     def _inject(self, dx) -> None:
         """Move the error estimate dx into the nominal state (the error becomes zero)."""
@@ -436,7 +438,8 @@ class ErrorStateEkf:
         self._est = None
 
     def _reset_state(self, idx: int, delta: float, var: float) -> None:
-        """Set state idx to its measurement (nominal + delta) with variance var, uncorrelated."""
+        """Set state idx to its measurement (nominal + delta) with variance var, uncorrelated
+        (the error estimate of this update for idx is dropped by the caller)."""
         if idx >= POS:
             self.p[idx - POS] += delta
         else:
