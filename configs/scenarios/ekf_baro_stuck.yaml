@@ -14,6 +14,6 @@ seed: 1
 initial_yaw_rad: 0.2
 sensor_faults:
   - {t_s: 2.0, unit: baro, kind: stuck}
-expectations:   # measured 2026-12-20: max |z| 0.43 m (unfaulted: 0.07 m); detected 0.5 s after it stuck
+expectations:   # measured 2026-12-20: max |z| 0.428 m (unfaulted: 0.07 m); detected 0.5 s after it stuck
   no_crash: true
   max_error: {z: 1.0}

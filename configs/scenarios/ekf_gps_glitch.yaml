@@ -15,6 +15,6 @@ initial_yaw_rad: 0.2
 sensor_faults:
   - {t_s: 10.0, unit: gps, kind: wrong, value: 10.0}
   - {t_s: 13.0, unit: gps, kind: ok}
-expectations:   # measured 2026-12-20: max |x| 0.133 m, |y| 0.181 m (unfaulted hover: 0.144, 0.181)
+expectations:   # measured 2026-12-20: max |x| 0.144 m, |y| 0.181 m (unfaulted hover: 0.144, 0.181)
   no_crash: true
   max_error: {x: 0.3, y: 0.3}

@@ -14,6 +14,6 @@ initial_yaw_rad: 0.2
 sensor_faults:
   - {t_s: 10.0, unit: gps, kind: "off"}
   - {t_s: 20.0, unit: gps, kind: ok}
-expectations:   # measured 2026-12-20: max |x| 0.854 m, |y| 0.199 m
+expectations:   # measured 2026-12-20: max |x| 0.843 m, |y| 0.199 m
   no_crash: true
   max_error: {x: 2.0, y: 2.0}
