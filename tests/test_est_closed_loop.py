@@ -1,4 +1,4 @@
-"""AT2FBC flies the paper's Task 1 on the sensor estimator, fed by the SIM's own sensor models.
+"""AT2FBC flies the paper's Task 1 on the sensor estimator (the EKF), fed by the SIM's own sensor models.
 
 This checks the estimator against the other side's conventions (sim/sensors.py:
 specific-force sign, magnetic field, ISA baro, GPS wire units) rather than against
@@ -7,17 +7,17 @@ tracking. The loop is in-process: plant (1 kHz RK4) -> SensorSuite -> estimator 
 AT2FBC (250 Hz) -> allocator -> plant, without any MAVLink link; the vehicle waits
 3 s on the ground (estimator initialisation) before the Task 1 reference starts.
 
-Measured, no faults, IAE over the 30 s of Task 1 (x, y, z in m s; psi, phi, theta in rad s),
+Measured 2026-12-20, no faults, IAE over the 30 s of Task 1 (x, y, z in m s; psi in rad s),
 tracking error = true position relative to the true start (the sim's home) - reference:
-  truth estimator:  x 2.95  y 2.17  z 0.06  psi 0.13  phi 0.47  theta 0.52
-  ekf, sim seed 1:  x 3.81  y 3.78  z 0.73  psi 0.22  phi 0.49  theta 0.56
-  ekf, seeds 2, 3:  x 3.87/3.42  y 4.60/2.29  z 0.37/0.48  psi 0.22/0.19
-Position estimate RMS error in the estimator's own frame (seed 1): 0.03, 0.03, 0.16 m;
-the vertical is the GPS error of the origin's altitude (20 fixes, 1-sigma 0.11 m): the
-vehicle flies relative to its baro-referenced start, so measured against the start
-(above) it does not show, but measured against HOME_POSITION it adds 30 s x 0.16 m
-= 4.7 m s of z IAE. Horizontally the origin's GPS error (1-sigma 7 cm) is real: the
-mission frame itself is shifted, which is most of the x/y IAE increase.
+  truth estimator:        x 4.63  y 3.29  z 0.06  psi 0.11
+  ekf, seeds 1/2/3:       x 4.89/5.68/4.99  y 4.85/5.30/3.18  z 0.42/0.35/0.39  psi 0.25/0.16/0.17
+  complementary, 1/2/3:   x 5.32/5.38/5.07  y 4.59/5.56/3.25  z 0.70/0.38/0.48  psi 0.21/0.19/0.17
+Position estimate RMS error in the estimator's own frame (ekf, seed 1): 0.03, 0.03, 0.14 m;
+the vertical is the GPS error of the origin's altitude (20 fixes, 1-sigma 0.11 m): both sensor
+estimators take their height from the baro relative to the start, so measured against the
+start (above) it does not show, but measured against HOME_POSITION it does. Horizontally the
+origin's GPS error (1-sigma 7 cm) is real: the mission frame itself is shifted, which is most
+of the x/y IAE increase.
 """
 import math
 
