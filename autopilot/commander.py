@@ -40,7 +40,7 @@ Landed state: ON_GROUND -> TAKEOFF when armed in TAKEOFF/MISSION; TAKEOFF ->
 IN_AIR after climbing LNDMC_TKO_ALT; IN_AIR <-> LANDING while the plan is a
 landing descent; any airborne state -> ON_GROUND when thrust < LNDMC_THR_FRAC x
 hover, |v_z| < LNDMC_Z_VEL_MAX and |v_xy| < LNDMC_XY_VEL_MAX held LNDMC_TRIG_TIME
-(low speed covers "not descending"). Touchdown makes the rotors idle; in a
+(low speed covers "not descending"; |v_xy| only while the estimate is valid). Touchdown makes the rotors idle; in a
 landing plan (LAND, RTL, a mission's LAND) the vehicle disarms COM_DISARM_LAND
 after it.
 
@@ -48,7 +48,11 @@ Failsafes: HIL loss (the wiring says so) ends the flight: disarm and say so, and
 say again when the plant returns that the vehicle is disarmed. GCS loss: no GCS
 message for COM_DL_LOSS_T wall seconds, once a GCS has been seen, armed in the
 air -> NAV_DLL_ACT (0 report only, 1 HOLD, 2 RTL, 3 LAND), once per loss; it
-never replaces LAND, and replaces RTL only with LAND.
+never replaces LAND, and replaces RTL only with LAND. Position loss: the estimate
+turning invalid while armed in the air (the EKF's horizontal accuracy beyond
+EKF_POS_ACC_MAX, e.g. dead-reckoning without GPS; the complementary filter's GPS
+timeout) -> LAND, once per loss, told as a CRITICAL failsafe; the landing goes on
+if the estimate recovers.
 
 Speeds in force: reset to the parameters at arming and by set_params; changed
 by change_speed(). A mission's DO_CHANGE_SPEED items change them for that
@@ -126,6 +130,7 @@ class Commander:
         self._hil, self._hil_flight_lost = False, False
         self._gcs_wall: float | None = None
         self._gcs_lost = self._gcs_acted = False
+        self._pos_lost = False
         self._candidate_since: float | None = None
         self._ground_since, self._takeoff_alt0 = 0.0, 0.0
         self._events: list[Event] = []
@@ -376,6 +381,11 @@ class Commander:
         self._detect_landing(estimate, thrust_n if self._armed else 0.0)
         if self._gcs_wall is not None:
             self._gcs_failsafe(now_wall_s)
+        if not estimate.valid:
+            self._position_failsafe()
+        elif self._pos_lost:
+            self._pos_lost = False
+            self._emit(EventKind.FAILSAFE, "Position estimate valid again", Severity.NOTICE)
         ref = None
         if self._armed and self._nav is not None:
             ref = self._nav.update(t_s, estimate.p_W_m)
@@ -405,8 +415,10 @@ class Commander:
 
     def _detect_landing(self, est: StateEstimate, thrust_n: float) -> None:
         p, v = self._params, est.v_W_m_s
-        candidate = (thrust_n < self._land_thrust_n
-                     and abs(v[2]) < p.land_max_vz_m_s and math.hypot(v[0], v[1]) < p.land_max_vxy_m_s)
+        # An invalid estimate's horizontal speed means nothing (dead-reckoning drift): then
+        # thrust and vertical speed decide alone.
+        candidate = (thrust_n < self._land_thrust_n and abs(v[2]) < p.land_max_vz_m_s
+                     and (not est.valid or math.hypot(v[0], v[1]) < p.land_max_vxy_m_s))
         if not candidate:
             self._candidate_since = None
         elif self._candidate_since is None:
@@ -450,6 +462,17 @@ class Commander:
         self._set_mode(target, "GCS lost failsafe")
         self._emit(EventKind.FAILSAFE, f"GCS lost: failsafe {target.name}", Severity.CRITICAL)
         self._plan(target, p.takeoff_alt_m)
+
+    def _position_failsafe(self) -> None:
+        if self._pos_lost or not (self._armed and self._in_air()):
+            return
+        self._pos_lost = True
+        if self._mode is FlightMode.LAND:
+            self._emit(EventKind.FAILSAFE, "Position estimate lost: landing", Severity.CRITICAL)
+            return
+        self._set_mode(FlightMode.LAND, "position loss failsafe")
+        self._emit(EventKind.FAILSAFE, "Position estimate lost: failsafe LAND", Severity.CRITICAL)
+        self._plan(FlightMode.LAND, self._params.takeoff_alt_m)
 
     def _mission_progress(self) -> None:
         nav = self._nav

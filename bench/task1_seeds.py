@@ -8,7 +8,7 @@ Task 3's plant change, and AT2FBC gains from a file and/or single-field override
 IAE over the 30 s from the mission start, as every report computes it
 (ground/report.py with mqshared/metrics.py, from the tlog).
 
-    python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|truth] [--model rigid|paper]
+    python bench/task1_seeds.py [--seeds 1,2,3,4,5] [--estimator ekf|complementary|truth] [--model rigid|paper]
         [--faults task1|none] [--plant-change none|task3] [--gains FILE] [--set NAME=VALUE ...]
         [--workers N] [--out DIR]
 
@@ -69,7 +69,7 @@ def table(records: list[dict]) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", default="1,2,3,4,5")
-    ap.add_argument("--estimator", choices=("ekf", "truth"), default="ekf")
+    ap.add_argument("--estimator", choices=("ekf", "complementary", "truth"), default="ekf")
     ap.add_argument("--faults", choices=("task1", "none"), default="task1")
     ap.add_argument("--plant-change", choices=("none", "task3"), default="none")
     ap.add_argument("--model", choices=("rigid", "paper"), default="rigid")
