@@ -43,8 +43,9 @@ class Grid:
     fault_time_s: tuple[float, ...] = field(default=(), metadata={"min": 0.0})  # the set's first fault then
     controller: tuple[Controller, ...] = ()
     gains: tuple[str, ...] = ()                                # gains files (controller variants), relative
-    estimator: tuple[Literal["ekf", "truth"], ...] = ()        # to the campaign file
+    estimator: tuple[Literal["ekf", "complementary", "truth"], ...] = ()    # to the campaign file
     model: tuple[Literal["rigid", "paper"], ...] = ()
+    fault_model: tuple[Literal["rotor", "box1_literal", "hover_bias"], ...] = ()
     faults: tuple[tuple[FaultEvent, ...], ...] = ()            # fault sets (each replaces the scenario's)
     plant_changes: tuple[tuple[PlantChange, ...], ...] = ()
 
@@ -65,7 +66,7 @@ class RandomDraws:
     loss_scale: Range | None = None
     fault_time_s: Range | None = None
     controller: tuple[Controller, ...] = ()
-    estimator: tuple[Literal["ekf", "truth"], ...] = ()
+    estimator: tuple[Literal["ekf", "complementary", "truth"], ...] = ()
     model: tuple[Literal["rigid", "paper"], ...] = ()
     faults: tuple[tuple[FaultEvent, ...], ...] = ()
 
@@ -84,7 +85,7 @@ class Campaign:
 
 
 GRID_AXES = ("scenario", "seed", "loss_scale", "fault_time_s", "controller", "gains", "estimator", "model",
-             "faults", "plant_changes")
+             "fault_model", "faults", "plant_changes")
 
 
 @dataclass(frozen=True)
@@ -237,7 +238,7 @@ def apply_params(scn: Scenario, params: dict, base_dir: Path = Path(".")) -> Sce
     changes = scn.plant_changes
     if "plant_changes" in params:
         changes = tuple(PlantChange(**x) for x in params["plant_changes"])
-    chosen = {k: params[k] for k in ("seed", "controller", "estimator", "model") if k in params}
+    chosen = {k: params[k] for k in ("seed", "controller", "estimator", "model", "fault_model") if k in params}
     if "gains" in params:
         chosen["gains"] = str((Path(base_dir) / params["gains"]).resolve())
     return replace(scn, faults=faults, plant_changes=changes, **chosen)

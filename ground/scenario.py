@@ -90,6 +90,10 @@ class Scenario:
     run_s: float | None = field(default=None, metadata={**_TIME, "min": 0.1})   # flight length; default duration + 10 s
     controller: str = "at2fbc"
     gains: str | None = None            # the controller's gains file (relative to the scenario); default its own
+    # The vehicle's NOMINAL airframe (relative to the scenario; default the bundled one). The paper
+    # plant's scenarios name nominal_airframe_eq2.yaml: its spin signs are Eq. (2)'s, as that plant's.
+    nominal_airframe: str | None = None
+    fault_model: Literal["rotor", "box1_literal", "hover_bias"] = "rotor"   # how a loss acts (mq-sim --fault-model)
     estimator: Literal["ekf", "complementary", "truth"] = "ekf"
     model: Literal["rigid", "paper"] = "rigid"
     noise: bool = True
@@ -122,11 +126,12 @@ def load_scenario(path: str | Path) -> tuple[Scenario, tuple[MissionItem, ...]]:
         items = items_from_plan(build(MissionPlan, scn.mission, source=str(path), prefix="mission"))
     else:
         raise ConfigError(f"{path}: mission: expected a file name or a mission plan mapping")
-    if scn.gains is not None:
-        gains = (path.parent / scn.gains).resolve()
-        if not gains.is_file():
-            raise ConfigError(f"{path}: gains: {gains}: file not found")
-        scn = replace(scn, gains=str(gains))
+    for key in ("gains", "nominal_airframe"):
+        if getattr(scn, key) is not None:
+            file = (path.parent / getattr(scn, key)).resolve()
+            if not file.is_file():
+                raise ConfigError(f"{path}: {key}: {file}: file not found")
+            scn = replace(scn, **{key: str(file)})
     return replace(scn, source=str(path)), items
 
 

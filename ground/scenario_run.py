@@ -125,7 +125,8 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     tlog_path = out / "flight.tlog"
     tlog = TlogWriter(tlog_path)
     sim_args = ["--speedup", repr(opts.speedup), "--seed", str(seed), "--noise", "on" if scn.noise else "off",
-                "--model", scn.model, "--faults", str(faults_path), "--init-yaw", repr(scn.initial_yaw_rad),
+                "--model", scn.model, "--fault-model", scn.fault_model, "--faults", str(faults_path),
+                "--init-yaw", repr(scn.initial_yaw_rad),
                 "--duration", repr(scn.start_at_s + scn.flight_s), "--summary", str(summary_path),
                 "--start-on-stdin"]
     ap = sim = conn = None
@@ -137,7 +138,9 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
         vehicle_args = ["--gcs", f"{LOOPBACK}:{conn.local_port}",
                         "--gcs-listen", f"{LOOPBACK}:{opts.gcs_listen_port or 0}",
                         "--controller", controller, "--estimator", estimator, "--autostart-at",
-                        repr(scn.start_at_s)] + (["--gains", scn.gains] if scn.gains else [])
+                        repr(scn.start_at_s)]
+        vehicle_args += ["--gains", scn.gains] if scn.gains else []
+        vehicle_args += ["--airframe", scn.nominal_airframe] if scn.nominal_airframe else []
         if opts.transport == "inprocess":
             # One program hosts both; it holds the flight until the start line, serving the upload.
             ap = sim = _Child("harness", [py, "-m", "mqharness.run", *vehicle_args, "--sim", *sim_args], out,
@@ -246,7 +249,8 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     checks = judge(scn.expectations, result["iae"], result["max_abs_error"], crashed, completed)
     report = {
         "scenario": scn.name, "description": scn.description, "source": scn.source,
-        "controller": controller, "gains": scn.gains, "estimator": estimator, "model": scn.model, "seed": seed,
+        "controller": controller, "gains": scn.gains, "estimator": estimator, "model": scn.model,
+        "fault_model": scn.fault_model, "nominal_airframe": scn.nominal_airframe, "seed": seed,
         "noise": scn.noise, "duration_s": scn.duration_s, "mission_start_s": t0,
         "window_s": [result["t0_s"], result["t0_s"] + result["duration_s"]],
         "iae": result["iae"], "max_abs_error": result["max_abs_error"], "units": result["units"],

@@ -7,6 +7,7 @@ run_s: 40.0
 controller: at2fbc
 estimator: truth
 model: paper
+nominal_airframe: ../autopilot/nominal_airframe_eq2.yaml   # Eq. (2)'s spin signs, as this plant's (README)
 noise: false
 seed: 1
 initial_yaw_rad: 0.0
@@ -14,9 +15,11 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # as task1_paper_ekf: airborne, path lost after the faults (x ~280 m, y ~130 m)
+expectations:   # measured 2026-12-20 with the Eq. (2) nominal file: x 5.10, y 5.56, z 0.195; max |x| 0.80 m, |y| 1.31 m
   no_crash: true
-  max_error_min: {x: 20.0, y: 20.0}
+  mission_completed: true
+  iae_max: {x: 6.0, y: 6.5, z: 0.3}
+  max_error: {x: 1.5, y: 1.8}
 paper:   # Table 3 (Task 1, faulty), IAE
   at2fbc: {x: 1.4676, y: 1.6185, z: 0.1092, phi: 0.1936, theta: 0.1974, psi: 0.0259}
   gfdtsmc: {x: 4.65, y: 3.720, z: 7.376, phi: 0.125, theta: 0.130, psi: 10.03}

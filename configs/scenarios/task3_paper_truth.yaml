@@ -7,6 +7,7 @@ run_s: 40.0
 controller: at2fbc
 estimator: truth
 model: paper
+nominal_airframe: ../autopilot/nominal_airframe_eq2.yaml   # Eq. (2)'s spin signs, as this plant's (README)
 noise: false
 seed: 1
 initial_yaw_rad: 0.0

@@ -9,12 +9,14 @@ run_s: 50.5
 controller: at2fbc
 estimator: ekf
 model: paper
+nominal_airframe: ../autopilot/nominal_airframe_eq2.yaml   # Eq. (2)'s spin signs, as this plant's (README)
 noise: true
 seed: 1
 initial_yaw_rad: -0.8
 faults:
   - {t_s: 30.0, motor: 1, loss: 1.0}
   - {t_s: 30.0, motor: 3, loss: 1.0}
-expectations:   # as task4_rigid_ekf on the paper's model
-  no_crash: true
+expectations:   # roll cannot be controlled (README, Task 4): measured 2026-12-20, y drifts 16.7 m and
+  # the vehicle tips over 6 s after the loss (the spinning mode, issue 11, is what would hold it)
+  no_crash: false
   max_error_min: {y: 10.0}
