@@ -97,7 +97,7 @@ def mission(lat_e7: int, lon_e7: int):
 
 
 @pytest.mark.timeout(90)
-def test_a_mission_flies_end_to_end_in_lockstep_faster_than_real_time():
+def test_a_mission_flies_end_to_end_in_lockstep():
     ground = Ground()
     hil, listen = free_udp_port(), free_udp_port()
     opts = SitlOptions(speedup=0.0, noise="on", seed=3, gcs=f"{LOOPBACK}:{ground.port}", hil=f"{LOOPBACK}:{hil}",
@@ -133,6 +133,8 @@ def test_a_mission_flies_end_to_end_in_lockstep_faster_than_real_time():
     assert landed[-1] == mavlink.MAV_LANDED_STATE_ON_GROUND
     assert any("Mission complete" in t for t in ground.texts)
     assert not any("GCS" in t for t in ground.texts), ground.texts
-    assert sim_s > 15.0 and sim_s > wall_s, f"slower than real time: sim {sim_s:.1f} s in {wall_s:.1f} s wall"
+    # How much faster than real time is bench/pair.py's figure: a loaded machine makes any
+    # wall-time floor here a flake. The flight itself must have taken its sim time.
+    assert sim_s > 15.0, f"sim {sim_s:.1f} s in {wall_s:.1f} s wall"
     assert [e.returncode for e in exits] == [0, 0], [e.describe() for e in exits]
     print(f"e2e: {sim_s:.1f} s of sim time in {wall_s:.1f} s wall ({sim_s / wall_s:.1f}x)", file=sys.stderr)

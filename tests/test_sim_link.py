@@ -326,10 +326,10 @@ def test_speedup_paces_to_the_requested_real_time_factor():
         ap.stop()
         sim.stop()
     # Pacing may never run faster than asked (sleep-debt pacing sleeps off any lead);
-    # how close to 4x it gets depends on the machine's load, so only the ceiling is exact
-    # and the floor only says pacing did not stall.
+    # how close to 4x it gets depends on the machine's load, so only the ceiling is
+    # asserted. That the lockstep did not stall is its count of resends, not a wall-time floor.
     assert sim.summary.real_time_factor < 4.1
-    assert sim.summary.real_time_factor > 1.0
+    assert sim.summary.time_s == pytest.approx(1.0) and sim.summary.resends == 0
     assert "real-time factor" in sim.out.getvalue().splitlines()[-1]
 
 
