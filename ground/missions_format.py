@@ -181,8 +181,10 @@ def _number(text: str, name: str, nan_ok: bool) -> float:
     value = float(text)
     if math.isnan(value) and nan_ok:
         return value
-    if not (math.isfinite(value) and abs(value) <= _FLOAT32_MAX):
+    if not math.isfinite(value):
         raise _BadField(f"{name} {quote(text)} is not a finite number")
+    if abs(value) > _FLOAT32_MAX:
+        raise _BadField(f"{name} {quote(text)} is too large for MISSION_ITEM_INT (float32)")
     return value
 
 

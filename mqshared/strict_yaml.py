@@ -151,7 +151,8 @@ def parse_text(text: str, source: str) -> Any:
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}" if mark is not None else ""
-        why = f": {exc.problem}" if isinstance(exc, _Refused) else ""
+        problem = getattr(exc, "problem", None)
+        why = f": {problem[:80]}" if isinstance(problem, str) and problem else ""
         raise ConfigError(f"{source}: not valid YAML{where}{why}") from None
     except ValueError:               # an integer beyond Python's 4300-digit conversion limit
         raise ConfigError(f"{source}: not valid YAML: a number too long to read") from None

@@ -145,7 +145,8 @@ def yaml_cases(make_doc, positive_key, bounded_key):
     valid = dump(make_doc())
     first_key = next(iter(make_doc()))
     cases = [
-        ("nested 1000 deep (block)", nested(1000, flow=False)),
+        ("nested 1000 deep (block)", nested(1000, flow=False)),      # 500 kB: refused for its size
+        ("nested 300 deep (block)", nested(300, flow=False)),        # 45 kB: refused for its depth
         ("nested 1000 deep (flow)", nested(1000, flow=True)),
         ("alias bomb", alias_bomb()),
         ("one anchor and alias", valid + "extra_a: &x 1\nextra_b: *x\n"),
@@ -322,7 +323,7 @@ def materialise(fmt, content, tmp_path, big_file):
         return tmp_path / ("missing" + suffix)
     if content in ("scenario->deep mission", "scenario->nan wpl"):
         mission = tmp_path / ("m.yaml" if "deep" in content else "m.txt")
-        mission.write_text(nested(1000, flow=False) if "deep" in content else WPL_GOOD + wpl_line(x="nan"))
+        mission.write_text(nested(1000, flow=True) if "deep" in content else WPL_GOOD + wpl_line(x="nan"))
         doc = _scenario_doc()
         doc["mission"] = mission.name
         content = dump(doc)
