@@ -146,7 +146,7 @@ class IT2FuzzyBank:
             raise ValueError("need n_mf >= 2, sigma >= 0.1 and 0 < lower_ratio <= 1")
         c, n_in = scales.shape
         self.n_channels, self.n_inputs, self.n_mf = c, n_in, n_mf
-        self.n_rules = n = n_mf ** n_in
+        n = n_mf ** n_in
         self.sigma = float(sigma)
         self.lower_ratio = float(lower_ratio)
         self.centres = np.linspace(-1.0, 1.0, n_mf)
