@@ -49,6 +49,7 @@ class CampaignOptions:
     address: str | None = None          # dask scheduler, e.g. tcp://10.0.0.1:8786
     transport: str = "inprocess"
     keep_logs: bool = False
+    windows: tuple[tuple[float, float], ...] = ()   # extra IAE windows (ground/scenario_run.py)
 
 
 def default_workers(transport: str) -> int:
@@ -68,7 +69,8 @@ def run_one(job: dict) -> dict:
     try:
         base, items = load_scenario(job["scenario_file"])
         scn = apply_params(base, job["params"], Path(job["base_dir"]))
-        report = run_scenario(scn, items, RunOptions(out, figures=False, transport=job["transport"]))
+        report = run_scenario(scn, items, RunOptions(out, figures=False, transport=job["transport"],
+                                                     windows=tuple(map(tuple, job.get("windows", ())))))
     except (GroundError, ValueError, ConfigError, OSError) as exc:
         rec.update(passed=False, failure=f"error: {exc}", error=str(exc), wall_s=round(time.monotonic() - t0, 3),
                    log_dir=str(out))
@@ -78,8 +80,9 @@ def run_one(job: dict) -> dict:
     if not keep:
         shutil.rmtree(out, ignore_errors=True)
     rec.update(passed=passed, failure=failure, checks=checks,
-               **{k: report[k] for k in ("iae", "max_abs_error", "crashed", "crash_reason", "completed",
-                                         "faults", "plant_changes", "rtf", "flight_wall_s")},
+               **{k: report[k] for k in ("iae", "max_abs_error", "tilt_iae_bound", "windows", "crashed",
+                                         "crash_reason", "completed", "faults", "plant_changes", "rtf",
+                                         "flight_wall_s")},
                wall_s=round(time.monotonic() - t0, 3), log_dir=str(out) if keep else None)
     return rec
 
@@ -171,7 +174,7 @@ def _job(plan: Plan, run: dict, opts: CampaignOptions) -> dict:
     scn, _ = plan.scenarios[run["params"]["scenario"]]
     return {**run, "scenario_file": scn.source, "campaign": plan.campaign, "base_dir": str(plan.base_dir),
             "out_dir": str(opts.out_dir),
-            "transport": opts.transport, "keep_logs": opts.keep_logs}
+            "transport": opts.transport, "keep_logs": opts.keep_logs, "windows": [list(w) for w in opts.windows]}
 
 
 def _execute(jobs: list[dict], opts: CampaignOptions, finished) -> None:

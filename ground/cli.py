@@ -134,6 +134,8 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument("file")
     s.add_argument("--t0", type=float, metavar="S", help="window start, sim s (default: mission start)")
     s.add_argument("--duration", type=float, metavar="S", help="window length, s (default: to the end)")
+    s.add_argument("--window", metavar="START:END",
+                   help="the window as s after the mission start (instead of --t0/--duration), e.g. 15:30")
     s.add_argument("--json", action="store_true", help="print the result as JSON")
     s.set_defaults(func=commands.report, offline=True)
     s = sub.add_parser("plot", help="the paper's figures from one or several logs (offline)")

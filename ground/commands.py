@@ -266,8 +266,19 @@ def log(args, conn):
 
 
 def report(args) -> int:
-    from ground.report import compute_iae, markdown_table
-    result = compute_iae(args.file, args.t0, args.duration)
+    from ground.flightlog import extract
+    from ground.report import iae_from_log, markdown_table, parse_window
+    from ground.tlog import read_tlog
+    log = extract(read_tlog(args.file))
+    t0, duration = args.t0, args.duration
+    if args.window is not None:
+        if t0 is not None or duration is not None:
+            raise ValueError("--window replaces --t0 and --duration: give one or the other")
+        a, b = parse_window(args.window)
+        if log.mission_start_s is None:
+            raise ValueError(f"{args.file}: no mission start in the log: give --t0 and --duration")
+        t0, duration = log.mission_start_s + a, b - a
+    result = iae_from_log(log, t0, duration)
     print(json.dumps(result, indent=2) if args.json else markdown_table(result, title=str(args.file)))
     return 0
 

@@ -25,13 +25,14 @@ Must not: print; reading the tlog is ground/tlog.py's job.
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
 from ground.flightlog import FlightLog, extract
 from ground.tlog import read_tlog
-from mqshared.metrics import iae_per_axis, wrap_angle
+from mqshared.metrics import iae_per_axis, tilt_iae_lower_bound, wrap_angle
 from mqshared.names import AXES, UNITS
 
 def tracking_errors(log: FlightLog) -> tuple[np.ndarray, np.ndarray]:
@@ -70,6 +71,7 @@ def iae_from_log(log: FlightLog, t0_s: float | None = None, duration_s: float | 
     return {
         "iae": iae,
         "max_abs_error": peak,
+        "tilt_iae_bound": tilt_iae_lower_bound(log.ref_t_s, log.ref_p_W_m, log.ref_yaw_rad, start, stop),
         "t0_s": start,
         "duration_s": stop - start,
         "requested_t0_s": t0_s,
@@ -79,6 +81,17 @@ def iae_from_log(log: FlightLog, t0_s: float | None = None, duration_s: float | 
         "units": dict(UNITS),
         "notes": list(log.notes),
     }
+
+
+def parse_window(text: str) -> tuple[float, float]:
+    """``START:END`` (s after the mission start, 0 <= START < END); ValueError, one line, otherwise."""
+    try:
+        a, b = (float(x) for x in text.split(":"))
+    except ValueError:
+        raise ValueError(f"window {text!r}: expected START:END in seconds, e.g. 15:30") from None
+    if not (math.isfinite(a) and math.isfinite(b) and 0.0 <= a < b):
+        raise ValueError(f"window {text!r}: expected 0 <= START < END, finite")
+    return a, b
 
 
 def compute_iae(tlog_path: str | Path, t0_s: float | None = None, duration_s: float | None = None) -> dict:
@@ -105,6 +118,9 @@ def markdown_table(result: dict, title: str | None = None) -> str:
         unit = result["units"][axis]
         lines.append(f"| {axis} | {result['iae'][axis]:.4f} | {unit} | "
                      f"{result['max_abs_error'][axis]:.4f} | {unit.split()[0]} |")
+    bound = result["tilt_iae_bound"]
+    lines += ["", f"kinematic lower bound of the IAE for this reference path (mqshared/metrics.py): "
+                  f"phi >= {bound['phi']:.4f}, theta >= {bound['theta']:.4f} rad s"]
     if result["notes"]:
         lines += ["", *[f"note: {n}" for n in result["notes"]]]
     return "\n".join(lines)

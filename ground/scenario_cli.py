@@ -29,6 +29,7 @@ from pathlib import Path
 
 from ground.errors import GroundError
 from ground.interrupts import signals_interrupt
+from ground.report import parse_window
 from ground.scenario import load_scenario
 from ground.scenario_run import TRANSPORTS, RunOptions, run_scenario
 from ground.view import start_view
@@ -54,6 +55,14 @@ def summary_text(r: dict) -> str:
     lines += ["", f"{crash}; mission {'completed' if r['completed'] else 'not completed'} "
               f"({len(r['items_reached'])} of {r['items']} items reached); real-time factor "
               f"{_fmt(r['rtf'])}; wall {r['wall_s']:.2f} s", ""]
+    for w in r.get("windows", ()):
+        a, b = w["window"]
+        lines.append(f"IAE over {a:g} .. {b:g} s after the mission start: "
+                     + ", ".join(f"{ax} {w['iae'][ax]:.4f}" for ax in AXES)
+                     + f" (kinematic bound phi >= {w['tilt_iae_bound']['phi']:.4f}, "
+                       f"theta >= {w['tilt_iae_bound']['theta']:.4f})")
+    if r.get("windows"):
+        lines.append("")
     for c in r["expectations"]:
         lines.append(f"  {'PASS' if c['passed'] else 'FAIL'}  {c['name']}: {_fmt_value(c['value'])} "
                      f"(limit {_fmt_value(c['limit'])})")
@@ -72,7 +81,8 @@ def _run(args) -> int:
     try:
         report = run_scenario(scn, items, RunOptions(out, args.controller, args.estimator, args.speedup, args.seed,
                                                      figures=not args.no_figures, transport=args.transport,
-                                                     gcs_listen_port=view.vehicle_port if view else None))
+                                                     gcs_listen_port=view.vehicle_port if view else None,
+                                                     windows=tuple(args.window)))
     finally:
         if view is not None:
             view.close()
@@ -83,15 +93,20 @@ def _run(args) -> int:
     return 0 if report["passed"] else 1
 
 
-def table_markdown(rows: list[dict], controllers: list[str]) -> str:
-    """One block per scenario: axes down, (ours, paper) per controller across."""
+def table_markdown(rows: list[dict], controllers: list[str], window: tuple[float, float] | None = None) -> str:
+    """One block per scenario: axes down, (ours, paper) per controller across, and the kinematic
+    lower bound of phi and theta for the path; ``window``: IAE over it (rows' "windows")."""
     out = []
     for scenario in dict.fromkeys(r["scenario"] for r in rows):
-        runs = {r["controller"]: r for r in rows if r["scenario"] == scenario}
+        runs = {r["controller"]: _in_window(r, window) for r in rows if r["scenario"] == scenario}
         head = ["State"]
         for c in controllers:
             head += [f"{c} (ours)", f"{c} (paper)"]
-        out += [f"### {scenario}", "", "| " + " | ".join(head) + " |", "|---" + "|---:" * (len(head) - 1) + "|"]
+        head.append("bound")
+        span = "the scenario's window" if window is None else f"{window[0]:g}-{window[1]:g} s"
+        out += [f"### {scenario} (IAE over {span})", "", "| " + " | ".join(head) + " |",
+                "|---" + "|---:" * (len(head) - 1) + "|"]
+        bound = next(iter(runs.values()))["tilt_iae_bound"] if runs else {}
         for a in AXES:
             cells = [a]
             for c in controllers:
@@ -99,9 +114,21 @@ def table_markdown(rows: list[dict], controllers: list[str]) -> str:
                 ours = "-" if r is None else _fmt(r["iae"][a]) + (" (crashed)" if r["crashed"] else "")
                 paper = (r or {}).get("paper", {}).get(a) if r else None
                 cells += [ours, _fmt(paper)]
+            cells.append(_fmt(bound.get(a)))
             out.append("| " + " | ".join(cells) + " |")
         out.append("")
     return "\n".join(out)
+
+
+def _in_window(row: dict, window) -> dict:
+    """The row with its iae and tilt bound taken over ``window`` (None: as flown)."""
+    if window is None:
+        return row
+    for w in row.get("windows", ()):
+        if tuple(w["window"]) == tuple(window):
+            return {**row, "iae": w["iae"], "tilt_iae_bound": w["tilt_iae_bound"]}
+    raise ValueError(f"{row['scenario']} with {row['controller']}: the recorded run has no "
+                     f"{window[0]:g}:{window[1]:g} window (flown before it was asked for): use a new --out")
 
 
 def _table(args) -> int:
@@ -122,7 +149,8 @@ def _table(args) -> int:
                         success=Expectations(no_crash=False))
     plan = plan_campaign(campaign, Path.cwd())
     out = Path(args.out)
-    result = run_campaign(plan, CampaignOptions(out, args.workers, transport=args.transport))
+    result = run_campaign(plan, CampaignOptions(out, args.workers, transport=args.transport,
+                                                windows=tuple(args.window)))
     rows, failed = [], False
     for run in plan.runs:
         params, rec = run["params"], result["records"].get(run["run_id"])
@@ -136,7 +164,7 @@ def _table(args) -> int:
         rows.append({**rec, "scenario": params["scenario"], "controller": params["controller"],
                      "paper": {a: getattr(paper, a) for a in AXES} if paper is not None else {}})
         failed |= not rec["passed"]
-    md = table_markdown(rows, controllers)
+    md = "\n".join(table_markdown(rows, controllers, w) for w in (args.window or [None]))
     (out / "table.md").write_text(md)
     (out / "table.json").write_text(json.dumps(rows, indent=2) + "\n")
     print(md)
@@ -180,6 +208,8 @@ def build_parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="fly one scenario (a file, or a bundled name: see list)")
     r.add_argument("file", help="scenario YAML path, or the name of a bundled scenario")
     r.add_argument("--view", action="store_true", help="serve mq-view's live page on this run's vehicle")
+    r.add_argument("--window", type=_window, action="append", default=[], metavar="START:END",
+                   help="also report the IAE over START..END s after the mission start (repeatable)")
     r.add_argument("--out", help="output directory (default runs/<scenario name>)")
     r.add_argument("--controller", choices=CONTROLLERS)
     r.add_argument("--estimator", choices=("ekf", "complementary", "truth"))
@@ -194,6 +224,8 @@ def build_parser() -> argparse.ArgumentParser:
     t.add_argument("--out", default="runs/table")
     t.add_argument("--workers", type=_workers, help="parallel runs (default: the core count)")
     t.add_argument("--transport", choices=TRANSPORTS, default="inprocess")
+    t.add_argument("--window", type=_window, action="append", default=[], metavar="START:END",
+                   help="a table per window, s after the mission start (repeatable; default the scenario's)")
     c = sub.add_parser("campaign", help="run a campaign file: a grid or random draws of scenario runs")
     c.add_argument("file")
     c.add_argument("--out", required=True, help="output directory (runs.jsonl, summary.md, ...); resumes")
@@ -203,6 +235,8 @@ def build_parser() -> argparse.ArgumentParser:
     c.add_argument("--address", help="Dask scheduler address, e.g. tcp://host:8786 (default: a local cluster)")
     c.add_argument("--transport", choices=TRANSPORTS, default="inprocess")
     c.add_argument("--keep-logs", action="store_true", help="keep every run's tlog, not only the failed ones'")
+    c.add_argument("--window", type=_window, action="append", default=[], metavar="START:END",
+                   help="also record the IAE over START..END s after the mission start (repeatable)")
     sub.add_parser("list", help="the bundled scenarios, by name")
     return p
 
@@ -213,7 +247,7 @@ def _campaign(args) -> int:
 
     plan = load_campaign(args.file)
     opts = CampaignOptions(Path(args.out), args.workers, args.engine, args.address, args.transport,
-                           args.keep_logs)
+                           args.keep_logs, tuple(args.window))
     try:
         result = run_campaign(plan, opts)
     except KeyboardInterrupt:
@@ -225,6 +259,13 @@ def _campaign(args) -> int:
           f"({result['ran']} now), {result['failed']} failed")
     print(f"runs: {out / 'runs.jsonl'}\nsummary: {out / 'summary.md'}, {out / 'summary.csv'}")
     return 0 if result["done"] == result["total"] else 1
+
+
+def _window(text: str) -> tuple[float, float]:
+    try:
+        return parse_window(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _workers(text: str) -> int:

@@ -61,6 +61,7 @@ class RunOptions:
     wall_limit_s: float = 300.0         # a run that takes longer than this is abandoned
     transport: str = "udp"              # TRANSPORTS: two programs over UDP, or one (mqharness)
     gcs_listen_port: int | None = None  # the vehicle's port for more ground peers (None: any free one)
+    windows: tuple[tuple[float, float], ...] = ()   # extra IAE windows, s after the mission start
 
 
 # udp: the sim and the autopilot as two programs over the HIL link; inprocess: both in
@@ -221,6 +222,16 @@ def _sim_summary(scn: Scenario, sim: "_Child", out: Path) -> dict:
     return summary
 
 
+def _windows(log, t0: float, windows) -> list[dict]:
+    """IAE, max error and the tilt bound over each (start, end) window, s after the mission start."""
+    out = []
+    for a, b in windows:
+        r = iae_from_log(log, t0 + a, b - a)
+        out.append({"window": [a, b], "iae": r["iae"], "max_abs_error": r["max_abs_error"],
+                    "tilt_iae_bound": r["tilt_iae_bound"]})
+    return out
+
+
 def _mission_start_s(scn: Scenario, log) -> float:
     """When the vehicle says it started the mission (its STATUSTEXT, on sim time). Faults were
     scheduled for start_at_s: a later start would misplace them, so it fails the run."""
@@ -254,6 +265,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         "noise": scn.noise, "duration_s": scn.duration_s, "mission_start_s": t0,
         "window_s": [result["t0_s"], result["t0_s"] + result["duration_s"]],
         "iae": result["iae"], "max_abs_error": result["max_abs_error"], "units": result["units"],
+        "tilt_iae_bound": result["tilt_iae_bound"], "windows": _windows(log, t0, opts.windows),
         "crashed": crashed, "crash_reason": summary["crash_reason"],
         "completed": completed, "items_reached": sorted(reached), "items": len(items),
         "rtf": round(summary["real_time_factor"], 2),

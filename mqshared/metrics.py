@@ -2,8 +2,9 @@
 
 Owns: the integral of |e| over a window for e linear between samples (the exact
 integral: the trapezoid rule on |e| with every interval that changes sign split
-at its zero), the peak |e| in that window, angle wrapping to [-pi, pi), and the
-Wilson score interval of a success rate (campaign statistics).
+at its zero), the peak |e| in that window, angle wrapping to [-pi, pi), the
+kinematic lower bound on the roll and pitch IAE that a reference path implies,
+and the Wilson score interval of a success rate (campaign statistics).
 Units are the caller's (m -> m s, rad -> rad s); times in seconds.
 Must not: read files, print, or know where the samples came from.
 """
@@ -52,6 +53,36 @@ def iae_per_axis(t: np.ndarray, errors: np.ndarray, t0: float = -math.inf,
     for k, axis in enumerate(AXES):
         iae[axis], peak[axis] = integrate_abs(t, errors[:, k], t0, t1)
     return iae, peak
+
+
+def tilt_iae_lower_bound(ref_t_s, ref_p_W_m, ref_yaw_rad, t0: float, t1: float,
+                         gravity_m_s2: float = 9.81) -> dict:
+    """{"phi": .., "theta": ..} (rad s): what any vehicle that follows this path must integrate.
+
+    Near hover x_h'' ~ -g theta and y_h'' ~ +g phi in the heading frame, so over [t0, t1]
+    the integral of |theta| is at least the total variation of the forward reference
+    velocity over g (of |phi|: the rightward one) - to first order in the tilt, with the
+    altitude held; for tilts within theta_max the bound times theta_max / tan(theta_max)
+    holds exactly (0.97 at 0.3 rad). Velocities are the reference's finite differences,
+    rotated by its yaw; a corner on the window's edge counts whole (a causal tracking
+    controller accelerates at or after a corner)."""
+    t = np.asarray(ref_t_s, dtype=float)
+    if len(t) < 3:
+        return {"phi": 0.0, "theta": 0.0}
+    p = np.asarray(ref_p_W_m, dtype=float)
+    dt = np.diff(t)
+    v = np.diff(p[:, :2], axis=0) / dt[:, None]
+    mid = 0.5 * (t[:-1] + t[1:])
+    # A corner at t0 shows as the change from the last difference wholly before it (midpoint
+    # 1.5 samples back) through the one that straddles it.
+    keep = (mid >= t0 - 1.5 * float(np.median(dt))) & (mid <= t1)
+    yaw = np.asarray(ref_yaw_rad, dtype=float)[:-1][keep]
+    c = np.array([math.cos(a) for a in yaw.tolist()])
+    s = np.array([math.sin(a) for a in yaw.tolist()])
+    vx, vy = v[keep, 0], v[keep, 1]
+    forward, right = c * vx + s * vy, -s * vx + c * vy
+    return {"phi": float(np.sum(np.abs(np.diff(right)))) / gravity_m_s2,
+            "theta": float(np.sum(np.abs(np.diff(forward)))) / gravity_m_s2}
 
 
 def wilson_interval(successes: int, n: int, z: float = 1.959963984540054) -> tuple[float | None, float | None]:
