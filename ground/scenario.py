@@ -37,6 +37,18 @@ class PlantChange:
 
 
 @dataclass(frozen=True)
+class WindSpec:
+    """The sim's wind (rigid model; sim/physics/wind.py): ArduPilot's SIM_WIND_SPD / _DIR / _TURB.
+    A wind block also turns on quadratic body drag (the airframe's linear drag, 1e-3 N s/m,
+    makes 3 m/s of wind a 3 mN force): C_d A = 0.05 m^2 is a 0.5 m class multirotor's."""
+
+    speed_m_s: float = field(default=0.0, metadata={"min": 0.0, "max": 40.0})
+    direction_deg: float = field(default=0.0, metadata={"min": -360.0, "max": 360.0})   # blowing FROM
+    turbulence: float = field(default=0.0, metadata={"min": 0.0, "max": 10.0})       # m/s, 1-sigma gust
+    drag_area_m2: float = field(default=0.05, metadata={"min": 0.0, "max": 1.0})
+
+
+@dataclass(frozen=True)
 class AxisValues:
     """One number per axis (m s or rad s for IAE, m or rad for errors); null = not judged."""
 
@@ -87,6 +99,7 @@ class Scenario:
     start_at_s: float = field(default=3.0, metadata={"min": 0.0})   # sim time of the mission start
     faults: tuple[FaultEvent, ...] = ()
     plant_changes: tuple[PlantChange, ...] = ()
+    wind: WindSpec | None = None
     expectations: Expectations = Expectations()
     paper: PaperTable = PaperTable()
     source: str = ""                    # set by load_scenario: the file it came from
@@ -102,6 +115,8 @@ def load_scenario(path: str | Path) -> tuple[Scenario, tuple[MissionItem, ...]]:
     scn = load_file(path, Scenario)
     if scn.controller not in CONTROLLERS:
         raise ConfigError(f"{path}: controller: {scn.controller!r} is not one of {', '.join(CONTROLLERS)}")
+    if scn.wind is not None and scn.model != "rigid":
+        raise ConfigError(f"{path}: wind: needs model rigid (the paper model has no drag on v)")
     if scn.run_s is not None and scn.run_s < scn.duration_s:
         raise ConfigError(f"{path}: run_s: {scn.run_s:g} s is shorter than duration_s {scn.duration_s:g} s")
     if isinstance(scn.mission, str):
@@ -125,6 +140,17 @@ def sim_schedule_yaml(scn: Scenario) -> str:
         lines += [f"  - {{t_s: {scn.start_at_s + c.t_s!r}, mass_scale: {c.mass_scale!r}, "
                   f"inertia_scale: {c.inertia_scale!r}}}" for c in scn.plant_changes]
     return "\n".join(lines) + "\n"
+
+
+def sim_wind_args(scn: Scenario) -> list[str]:
+    """The sim's command-line flags for the scenario's wind (none without a wind block)."""
+    w = scn.wind
+    if w is None:
+        return []
+    if scn.model != "rigid":
+        raise ConfigError(f"{scn.source or scn.name}: wind: needs model rigid (the paper model has no drag on v)")
+    return ["--wind-speed", repr(w.speed_m_s), "--wind-dir", repr(w.direction_deg),
+            "--wind-turb", repr(w.turbulence), "--drag-area", repr(w.drag_area_m2)]
 
 
 def judge(exp: Expectations, iae: dict, max_abs_error: dict, crashed: bool, completed: bool) -> list[dict]:

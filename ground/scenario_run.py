@@ -20,6 +20,7 @@ scenario and seed give the same flight sample for sample.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import socket
@@ -34,7 +35,7 @@ from ground.errors import GroundError
 from ground.flightlog import REPORT_MESSAGES, extract
 from ground.mission import upload
 from ground.report import iae_from_log
-from ground.scenario import Scenario, judge, sim_schedule_yaml
+from ground.scenario import Scenario, judge, sim_schedule_yaml, sim_wind_args
 from ground.tlog import TlogWriter, read_tlog
 from mqshared.mavlink_ids import LOOPBACK
 
@@ -134,7 +135,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
                              "--model", scn.model, "--faults", str(faults_path),
                              "--init-yaw", repr(scn.initial_yaw_rad),
                              "--duration", repr(scn.start_at_s + scn.flight_s),
-                             "--summary", str(summary_path), "--start-on-stdin"], out,
+                             "--summary", str(summary_path), "--start-on-stdin", *sim_wind_args(scn)], out,
                      start_line=True)
         conn = Connection(f"udpin:{LOOPBACK}:{gcs}", tlog=tlog)
         conn.start_heartbeat()
@@ -231,6 +232,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         "faults": [{"t_s": f.t_s, "motor": f.motor, "loss": f.loss} for f in scn.faults],
         "plant_changes": [{"t_s": c.t_s, "mass_scale": c.mass_scale, "inertia_scale": c.inertia_scale}
                           for c in scn.plant_changes],
+        "wind": None if scn.wind is None else dataclasses.asdict(scn.wind),
         "recording_lost_frames": log.lost_frames,
         "notes": result["notes"], "expectations": checks,
         "passed": all(c["passed"] for c in checks),

@@ -3,6 +3,7 @@
     mq-sim [--airframe PATH] [--config PATH] [--hil HOST:PORT] [--speedup X] [--seed N]
            [--noise on|off] [--faults PATH] [--model rigid|paper] [--duration S]
            [--init-pos N,E,D] [--init-yaw RAD] [--summary FILE] [--start-on-stdin]
+           [--wind-speed M_S] [--wind-dir DEG] [--wind-turb M_S] [--drag-area M2]
     mq-sim feasibility [--airframe PATH] [--faults PATH | --loss 1=0.95,2=0.95,5=0.5]
     mq-sim selfcheck [--airframe PATH]
 
@@ -90,6 +91,14 @@ def _run_parser() -> _Parser:
     p.add_argument("--duration", type=_positive_float, default=None, help="stop after S s of sim time")
     p.add_argument("--init-pos", type=_ned, default=None, help="initial position N,E,D (m)")
     p.add_argument("--init-yaw", type=_finite, default=None, help="initial yaw (rad)")
+    p.add_argument("--wind-speed", type=_nonneg_float, default=0.0, metavar="M_S",
+                   help="steady wind speed (SIM_WIND_SPD, rigid model)")
+    p.add_argument("--wind-dir", type=_finite, default=0.0, metavar="DEG",
+                   help="direction the wind blows FROM, 0 north, 90 east (SIM_WIND_DIR)")
+    p.add_argument("--wind-turb", type=_nonneg_float, default=0.0, metavar="M_S",
+                   help="Dryden turbulence, 1-sigma horizontal gust (SIM_WIND_TURB)")
+    p.add_argument("--drag-area", type=_nonneg_float, default=0.0, metavar="M2",
+                   help="quadratic body drag area C_d A on the air-relative velocity (SIM_DRAG_CDA)")
     p.add_argument("--summary", default=None, metavar="FILE",
                    help="also write the run's summary (sim time, crash, real-time factor) as JSON")
     p.add_argument("--start-on-stdin", action="store_true",
@@ -103,8 +112,11 @@ def _run(argv: list[str]) -> int:
     config = load_sim_config(args.config)
     airframe = load_airframe(args.airframe)
     schedule = load_fault_schedule(args.faults) if args.faults else FaultSchedule()
+    wind = {name: value for name, value in (("SIM_WIND_SPD", args.wind_speed), ("SIM_WIND_DIR", args.wind_dir),
+                                            ("SIM_WIND_TURB", args.wind_turb), ("SIM_DRAG_CDA", args.drag_area))
+            if value != 0.0}
     sim = build_simulation(config, airframe, args.model, schedule, args.seed, args.noise == "on",
-                           args.init_pos, args.init_yaw)
+                           args.init_pos, args.init_yaw, wind)
     host, port = parse_endpoint(args.hil)
     try:
         link = UdpLink(bind=(host, port), system_id=SYSTEM_ID, component_id=SIM_COMPONENT)

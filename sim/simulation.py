@@ -7,6 +7,9 @@ period = ``steps_per_period`` physics steps, and every way beta_i changes:
   timed slot: apply TLOSS at sim time AT_S; negative = none, reset to -1 when
   it fires; a time already past fires at the next physics step),
 - commands (sim/link/services.py sets SIM_MOTn_LOSS).
+Wind (rigid model): SIM_WIND_SPD / SIM_WIND_DIR / SIM_WIND_TURB (ArduPilot's
+names) and SIM_DRAG_CDA set the Wind model (sim/physics/wind.py), which is
+stepped once per HIL period and handed to the plant as its air velocity.
 All of them go through the SIM_MOTn_LOSS parameter, so the parameter always
 equals the plant's beta_n. Events act at the start of the first physics step
 whose start time is >= their time. Things worth telling the operator (fault
@@ -25,9 +28,12 @@ from mqshared.airframe import N_ROTORS
 from mqshared.params import ParamSpec, ParamStore
 from sim.faults import FaultSchedule, Timeline, to_usec
 from sim.physics.plant import Plant
+from sim.physics.wind import Wind
 from sim.sensors import SensorSuite
 
 AT_S_MAX = 1.0e6
+AIR_DENSITY_KG_M3 = 1.225          # ISA sea level, for the quadratic body drag
+WIND_PARAMS = ("SIM_WIND_SPD", "SIM_WIND_DIR", "SIM_WIND_TURB", "SIM_DRAG_CDA")
 
 
 def loss_param(motor: int) -> str:
@@ -45,6 +51,13 @@ def sim_param_specs() -> list[ParamSpec]:
             ParamSpec(f"SIM_MOT{n}_AT_S", -1.0, -1.0, AT_S_MAX, "s",
                       f"Sim time to apply SIM_MOT{n}_TLOSS (negative = none)"),
         ]
+    specs += [
+        ParamSpec("SIM_WIND_SPD", 0.0, 0.0, 40.0, "m/s", "Steady wind speed (rigid model)"),
+        ParamSpec("SIM_WIND_DIR", 0.0, -360.0, 360.0, "deg", "Direction the wind blows FROM (0 north, 90 east)"),
+        ParamSpec("SIM_WIND_TURB", 0.0, 0.0, 10.0, "m/s", "Dryden turbulence, 1-sigma horizontal gust"),
+        ParamSpec("SIM_DRAG_CDA", 0.0, 0.0, 1.0, "m^2",
+                  "Quadratic body drag area C_d A on the air-relative velocity (0: the airframe's linear drag only)"),
+    ]
     return specs
 
 
@@ -52,7 +65,7 @@ class Simulation:
     """One vehicle's simulation, advanced one HIL period at a time."""
 
     def __init__(self, plant: Plant, sensors: SensorSuite, schedule: FaultSchedule,
-                 physics_dt_usec: int, steps_per_period: int):
+                 physics_dt_usec: int, steps_per_period: int, wind: Wind | None = None):
         if abs(plant.dt_s * 1e6 - physics_dt_usec) > 1e-6:
             raise ValueError("plant.dt_s and physics_dt_usec disagree")
         self.plant = plant
@@ -61,10 +74,12 @@ class Simulation:
         self.steps_per_period = steps_per_period
         self.period_usec = physics_dt_usec * steps_per_period
         self.params = ParamStore(sim_param_specs())
+        self.params.add_validator(self._check_param)
         self.params.on_change(self._on_param)
         self.notices: list[tuple[str, str]] = []
         self.bad_controls = 0
         self.steps = 0
+        self._wind = wind
         self._timeline = Timeline(schedule)
         self._w_max = plant.airframe.rotors.speed_max_rad_s
         self._was_crashed = plant.crashed
@@ -94,6 +109,8 @@ class Simulation:
 
     def advance(self, w_cmd_rad_s) -> None:
         """Run one HIL period of physics steps with the same rotor command."""
+        if self._wind is not None and self._wind.active:
+            self.plant.set_air(self._wind.step())
         step = self.plant.step
         n = self.steps_per_period
         if self._next_due > (self.steps + n - 1) * self.physics_dt_usec:
@@ -136,7 +153,9 @@ class Simulation:
         return due
 
     def _on_param(self, name: str, value: float) -> None:
-        if name.endswith("_LOSS") and not name.endswith("_TLOSS"):
+        if name in WIND_PARAMS:
+            self._set_wind()
+        elif name.endswith("_LOSS") and not name.endswith("_TLOSS"):
             motor = int(name[len("SIM_MOT")])
             if self.plant.losses()[motor - 1] != value:
                 self.plant.set_loss(motor, value)
@@ -144,3 +163,23 @@ class Simulation:
                                                f"loss beta={value:.3g}"))
         else:
             self._next_due = self._compute_next_due()
+
+    def _check_param(self, name: str, value: float) -> str | None:
+        """Refuse wind where it cannot act (before anything changes)."""
+        if name in WIND_PARAMS and name != "SIM_WIND_DIR" and value > 0.0:
+            if not self.plant.supports_wind:
+                return f"{name}: wind and body drag need the rigid model"
+            if self._wind is None:
+                return f"{name}: this simulation was built without a wind model"
+        return None
+
+    def _set_wind(self) -> None:
+        if self._wind is None:
+            return
+        get = self.params.get
+        quad = 0.5 * AIR_DENSITY_KG_M3 * get("SIM_DRAG_CDA")
+        self._wind.set(get("SIM_WIND_SPD"), get("SIM_WIND_DIR"), get("SIM_WIND_TURB"))
+        self.plant.set_air(self._wind.step() if self._wind.active else (0.0, 0.0, 0.0), quad)
+        self.notices.append(("notice", f"sim: t={self.time_usec * 1e-6:.3f} s wind {get('SIM_WIND_SPD'):g} m/s "
+                                       f"from {get('SIM_WIND_DIR'):g} deg, turbulence {get('SIM_WIND_TURB'):g} m/s, "
+                                       f"drag area {get('SIM_DRAG_CDA'):g} m^2"))

@@ -234,9 +234,10 @@ def test_fault_commands_and_params_over_udp():
         assert plant.losses() == (0.0,) * 6
         ap.send_as_gcs(mavlink.MAVLink_param_request_list_message(SYSTEM_ID, SIM_COMPONENT))
         names = set()
-        while len(names) < 18:
-            names.add(ap.expect("PARAM_VALUE", where=lambda m: m.param_count == 18).param_id)
-        assert {f"SIM_MOT{n}_{kind}" for n in range(1, 7) for kind in ("LOSS", "TLOSS", "AT_S")} == names
+        while len(names) < 22:
+            names.add(ap.expect("PARAM_VALUE", where=lambda m: m.param_count == 22).param_id)
+        assert {f"SIM_MOT{n}_{kind}" for n in range(1, 7) for kind in ("LOSS", "TLOSS", "AT_S")} | \
+            {"SIM_WIND_SPD", "SIM_WIND_DIR", "SIM_WIND_TURB", "SIM_DRAG_CDA"} == names
     finally:
         ap.stop()
         sim.stop()

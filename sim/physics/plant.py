@@ -93,6 +93,9 @@ class Plant:
         self._g = airframe.gravity_m_s2
         self._mass_scale = 1.0
         self._inertia_scale = 1.0
+        self._air = (0.0, 0.0, 0.0)
+        self._air_quad = 0.0
+        self._air_on = False
         self._update_constants()
         self.reset()
 
@@ -146,6 +149,20 @@ class Plant:
                 raise ValueError(f"{name} must be a positive number, got {v!r}")
         self._mass_scale, self._inertia_scale = float(mass_scale), float(inertia_scale)
         self._rebase_with(self._update_constants)
+
+    def set_air(self, v_air_W_m_s=(0.0, 0.0, 0.0), quadratic_drag_kg_m: float | None = None) -> None:
+        """The air velocity (NED, m/s; wind) the drag acts against from the next step on, and
+        optionally the quadratic body drag c = rho C_d A / 2 (kg/m). Rigid model only."""
+        air = tuple(float(v) for v in v_air_W_m_s)
+        quad = self._air_quad if quadratic_drag_kg_m is None else quadratic_drag_kg_m
+        if len(air) != 3 or not all(_finite(v) for v in air) or not _finite(quad) or quad < 0.0:
+            raise ValueError("set_air: need 3 finite air velocities and a quadratic drag >= 0")
+        if (any(air) or quad > 0.0) and not self.supports_wind:
+            raise ValueError("wind and body drag need the rigid model (the paper model has no drag on v)")
+        self._air, self._air_quad = air, float(quad)
+        self._air_on = any(air) or self._air_quad > 0.0
+
+    supports_wind = False
 
     def mass_inertia_scale(self) -> tuple[float, float]:
         return self._mass_scale, self._inertia_scale

@@ -1,10 +1,12 @@
 """The rigid-body model: quaternion 6-DOF with rotor-level forces, fixed-step RK4.
 
 Owns: the body dynamics of the "rigid" plant (DESIGN 3):
-  p' = v,  m v' = R_WB (0, 0, -U1) - diag(k1, k2, k3) v + m g e_z,
+  p' = v,  m v' = R_WB (0, 0, -U1) - diag(k1, k2, k3) v_r - c |v_r| v_r + m g e_z,
   q' = 1/2 q (x) (0, omega),
   I omega' = (U2, U3, U4) - diag(k4, k5, k6) omega - omega x (I omega) - omega x h,
-with h = (0, 0, h_z), h_z = JH sum_i s_i W_i and the physical spin signs
+with the air-relative velocity v_r = v - v_air (wind, sim/physics/wind.py; zero by
+default), c = rho C_d A / 2 an optional quadratic body drag (0 by default: the paper's
+linear drag only), h = (0, 0, h_z), h_z = JH sum_i s_i W_i and the physical spin signs
 s = -YAW_SIGN (sim/physics/rotors.py). -omega x h = (-h_z q, h_z p, 0) gives the
 -JH Wbar theta' (roll) and +JH Wbar phi' (pitch) terms of Eq. (1) near hover.
 
@@ -28,6 +30,7 @@ from sim.physics.rotors import SPIN_SIGN_PHYSICAL
 
 class RigidPlant(Plant):
     spin_signs = SPIN_SIGN_PHYSICAL
+    supports_wind = True
 
     def _update_constants(self) -> None:
         af = self.airframe
@@ -45,6 +48,7 @@ class RigidPlant(Plant):
     def _integrate(self, s0, s_half, s1, h) -> tuple[float, float, float]:
         kx, ky, kz, cx, cy, cz, dx, dy, dz, g = self._c
         px, py, pz, vx, vy, vz, qw, qx, qy, qz, wx, wy, wz = self._x
+        ex, ey, ez = self._air_accel()
         hh = 0.5 * h
         hq = 0.25 * h
         t, ux, uy, uz, gx, gy = s0
@@ -56,9 +60,9 @@ class RigidPlant(Plant):
         a4 = ux - wy * (gx + kx * wz) - cx * wx
         a5 = uy + wx * (gy - ky * wz) - cy * wy
         a6 = uz - kz * wx * wy - cz * wz
-        a7 = f * (qx * qz + qw * qy) - dx * vx
-        a8 = f * (qy * qz - qw * qx) - dy * vy
-        a9 = f * (0.5 - qx * qx - qy * qy) - dz * vz + g
+        a7 = f * (qx * qz + qw * qy) - dx * vx + ex
+        a8 = f * (qy * qz - qw * qx) - dy * vy + ey
+        a9 = f * (0.5 - qx * qx - qy * qy) - dz * vz + g + ez
         t, ux, uy, uz, gx, gy = s_half
         f = -2.0 * t
         Qw, Qx, Qy, Qz = qw + hq * a0, qx + hq * a1, qy + hq * a2, qz + hq * a3
@@ -71,9 +75,9 @@ class RigidPlant(Plant):
         b4 = ux - Wy * (gx + kx * Wz) - cx * Wx
         b5 = uy + Wx * (gy - ky * Wz) - cy * Wy
         b6 = uz - kz * Wx * Wy - cz * Wz
-        b7 = f * (Qx * Qz + Qw * Qy) - dx * Vx
-        b8 = f * (Qy * Qz - Qw * Qx) - dy * Vy
-        b9 = f * (0.5 - Qx * Qx - Qy * Qy) - dz * Vz + g
+        b7 = f * (Qx * Qz + Qw * Qy) - dx * Vx + ex
+        b8 = f * (Qy * Qz - Qw * Qx) - dy * Vy + ey
+        b9 = f * (0.5 - Qx * Qx - Qy * Qy) - dz * Vz + g + ez
         Qw, Qx, Qy, Qz = qw + hq * b0, qx + hq * b1, qy + hq * b2, qz + hq * b3
         Wx, Wy, Wz = wx + hh * b4, wy + hh * b5, wz + hh * b6
         Vx, Vy, Vz = vx + hh * b7, vy + hh * b8, vz + hh * b9
@@ -84,9 +88,9 @@ class RigidPlant(Plant):
         c4 = ux - Wy * (gx + kx * Wz) - cx * Wx
         c5 = uy + Wx * (gy - ky * Wz) - cy * Wy
         c6 = uz - kz * Wx * Wy - cz * Wz
-        c7 = f * (Qx * Qz + Qw * Qy) - dx * Vx
-        c8 = f * (Qy * Qz - Qw * Qx) - dy * Vy
-        c9 = f * (0.5 - Qx * Qx - Qy * Qy) - dz * Vz + g
+        c7 = f * (Qx * Qz + Qw * Qy) - dx * Vx + ex
+        c8 = f * (Qy * Qz - Qw * Qx) - dy * Vy + ey
+        c9 = f * (0.5 - Qx * Qx - Qy * Qy) - dz * Vz + g + ez
         t, ux, uy, uz, gx, gy = s1
         f = -2.0 * t
         Qw, Qx, Qy, Qz = qw + hh * c0, qx + hh * c1, qy + hh * c2, qz + hh * c3
@@ -99,9 +103,9 @@ class RigidPlant(Plant):
         d4 = ux - Wy * (gx + kx * Wz) - cx * Wx
         d5 = uy + Wx * (gy - ky * Wz) - cy * Wy
         d6 = uz - kz * Wx * Wy - cz * Wz
-        d7 = f * (Qx * Qz + Qw * Qy) - dx * Vx
-        d8 = f * (Qy * Qz - Qw * Qx) - dy * Vy
-        d9 = f * (0.5 - Qx * Qx - Qy * Qy) - dz * Vz + g
+        d7 = f * (Qx * Qz + Qw * Qy) - dx * Vx + ex
+        d8 = f * (Qy * Qz - Qw * Qx) - dy * Vy + ey
+        d9 = f * (0.5 - Qx * Qx - Qy * Qy) - dz * Vz + g + ez
         h6 = h / 6.0
         h12 = h / 12.0
         h26 = h * h / 6.0
@@ -129,6 +133,22 @@ class RigidPlant(Plant):
         ]
         return pz, vz, 1.0 - 2.0 * (qx * qx + qy * qy)
 
+    def _air_accel(self) -> tuple[float, float, float]:
+        """The wind's part of the drag, per unit mass, held over one step: the linear drag
+        -k (v - v_air) is -k v (integrated exactly by RK4 above) plus k v_air, and the
+        quadratic drag -c |v - v_air| (v - v_air) / m is taken at the step's start."""
+        if not self._air_on:
+            return 0.0, 0.0, 0.0
+        dx, dy, dz = self._c[6:9]
+        ax, ay, az = self._air
+        ex, ey, ez = dx * ax, dy * ay, dz * az
+        if self._air_quad > 0.0:
+            _, _, _, vx, vy, vz = self._x[:6]
+            rx, ry, rz = vx - ax, vy - ay, vz - az
+            c = self._air_quad * math.sqrt(rx * rx + ry * ry + rz * rz) / self._mass
+            ex, ey, ez = ex - c * rx, ey - c * ry, ez - c * rz
+        return ex, ey, ez
+
     def _yaw(self) -> float:
         _, _, _, _, _, _, w, x, y, z, _, _, _ = self._x
         return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
@@ -149,10 +169,11 @@ class RigidPlant(Plant):
             ax = ay = az = 0.0
         else:
             dx, dy, dz = self._c[6:9]
+            ex, ey, ez = self._air_accel()
             f = -2.0 * stage[0]
-            ax = f * (qx * qz + qw * qy) - dx * vx
-            ay = f * (qy * qz - qw * qx) - dy * vy
-            az = f * (0.5 - qx * qx - qy * qy) - dz * vz + g
+            ax = f * (qx * qz + qw * qy) - dx * vx + ex
+            ay = f * (qy * qz - qw * qx) - dy * vy + ey
+            az = f * (0.5 - qx * qx - qy * qy) - dz * vz + g + ez
         # specific force R_WB^T (a - g e_z), written out (rows of R_WB are columns here)
         fz = az - g
         return PlantTruth(
