@@ -37,6 +37,12 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--gains", help="controller gains YAML (default configs/controllers/<controller>.yaml)")
     p.add_argument("--flight", help="flight-logic parameters YAML (default configs/autopilot/flight.yaml)")
     p.add_argument("--estimator-config", help="estimator tuning YAML (default configs/autopilot/estimator.yaml)")
+    p.add_argument("--ftc", action="store_true",
+                   help="active fault tolerance: fast gains while healthy, fault-tolerant gains, effectiveness-aware "
+                        "allocation and a landing when hover is infeasible (default: the rotor-effectiveness "
+                        "estimate is only reported)")
+    p.add_argument("--healthy-gains", help="with --ftc: the gains flown while every rotor is healthy "
+                                           "(default configs/controllers/<controller>_fast.yaml if it exists)")
     p.add_argument("--autostart-at", type=float, metavar="S",
                    help="arm and start the uploaded mission at this sim time (scenario runs)")
     return p
@@ -58,7 +64,8 @@ def _main(argv: list[str] | None) -> int:
 
         settings = load_settings(args.controller, args.estimator, airframe=args.airframe, gains=args.gains,
                                  flight=args.flight, estimator_config=args.estimator_config,
-                                 rate_hz=args.rate, autostart_at_s=args.autostart_at)
+                                 rate_hz=args.rate, autostart_at_s=args.autostart_at, ftc=args.ftc,
+                                 healthy_gains=args.healthy_gains)
         hil, gcs, listen = (parse_endpoint(x) for x in (args.hil, args.gcs, args.gcs_listen))
     except (ConfigError, ValueError) as exc:
         print(f"mq-autopilot: {exc}", file=sys.stderr)

@@ -65,11 +65,14 @@ class VehicleSettings:
     estimator_config: EstimatorConfig
     rate_hz: float = 250.0          # control steps per sim second
     autostart_at_s: float | None = None   # arm + start the mission at this sim time
+    ftc: bool = False               # active fault tolerance (autopilot/fault_manager.py); off: monitor only
+    healthy_gains: object = None    # the gains flown while every rotor is healthy (ftc); None = ``gains``
 
 
 def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airframe: str | None = None,
                   gains: str | None = None, flight: str | None = None, estimator_config: str | None = None,
-                  rate_hz: float = 250.0, autostart_at_s: float | None = None) -> VehicleSettings:
+                  rate_hz: float = 250.0, autostart_at_s: float | None = None, ftc: bool = False,
+                  healthy_gains: str | None = None) -> VehicleSettings:
     """Settings from the data files; ValueError/ConfigError (one line) for bad input."""
     if controller not in CONTROLLERS:
         raise ValueError(f"unknown controller {controller!r}: expected one of {', '.join(CONTROLLERS)}")
@@ -85,4 +88,14 @@ def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airfram
         gains=load_gains(controller, gains),
         flight=load_flight_params(flight),
         estimator_config=load_estimator_config(estimator_config),
-        rate_hz=rate_hz, autostart_at_s=autostart_at_s)
+        rate_hz=rate_hz, autostart_at_s=autostart_at_s, ftc=ftc,
+        healthy_gains=_healthy_gains(controller, healthy_gains) if ftc else None)
+
+
+def _healthy_gains(controller: str, path: str | None):
+    """The fast gains of active FTC: ``path``, or the bundled <controller>_fast.yaml if there is one
+    (at2fbc_fast.yaml), else None (the controller flies its one gain set)."""
+    if path is not None:
+        return load_gains(controller, path)
+    bundled = config_path("controllers", f"{controller}_fast.yaml")
+    return load_gains(controller, bundled) if bundled.is_file() else None

@@ -36,9 +36,10 @@ from dataclasses import dataclass, field
 
 from autopilot.allocation import Allocator
 from autopilot.commander import Commander, EventKind
-from autopilot.commander_types import MissionState
+from autopilot.commander_types import MissionState, Severity
 from autopilot.control import make_controller
 from autopilot.estimation import make_estimator
+from autopilot.fault_manager import FaultManager
 from autopilot.flight_commands import register_flight_commands
 from autopilot.link import telemetry
 from autopilot.link.hil import (GPS_ID, SENSOR_ID, TRUTH_ID, ActuatorEncoder, gps_sample,
@@ -48,7 +49,8 @@ from autopilot.link.router import Router
 from autopilot.link.services import GcsServices
 from autopilot.link.snapshot import VehicleSnapshot
 from autopilot.settings import VehicleSettings
-from autopilot.topics import FlightMode, MotorCommand
+from autopilot.link.fdi_telemetry import effectiveness_messages
+from autopilot.topics import FlightMode, LandedState, MotorCommand
 from autopilot.tuning import vehicle_params
 from mqshared.hil_codec import Framer
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
@@ -61,6 +63,8 @@ _SIM_CALL_S = 0.05              # ... while no sensor data comes (the sim may be
 _GCS_STATUS_FLOOR_S = 1.5       # longest wall-time gap between HEARTBEATs to the ground
 _U_INTERVAL_US = 20_000         # NAMED_VALUE_FLOAT U1..U4 (Fig. 9) at 50 Hz sim time
 _U_NAMES = (b"U1", b"U2", b"U3", b"U4")
+_EFF_INTERVAL_US = 100_000      # NAMED_VALUE_FLOAT MOT1_EFF..MOT6_EFF at 10 Hz sim time
+_FDI_MIN_ALT_M = 0.5            # the estimator learns only this high above home (ground effect, contact)
 # MISSION_CURRENT.mission_state of each MissionState, looked up once (needed every step)
 _MISSION_STATE = {st: getattr(mavlink, "MISSION_STATE_" + st.name) for st in MissionState}
 _ZERO6 = (0.0,) * 6
@@ -84,6 +88,18 @@ class Vehicle:
         self.estimator = make_estimator(s.estimator, s.estimator_config)
         self._uses_truth = s.estimator == "truth"     # the EKF ignores ground truth: skip decoding it
         self.commander = Commander(s.flight, None, s.airframe.mass_kg * s.airframe.gravity_m_s2)
+        # Active FTC (issue 10): the fault manager picks the gain set and the allocation's
+        # effectiveness; without --ftc it only estimates and reports.
+        self.fault_manager = FaultManager(s.airframe, 1.0 / s.rate_hz, active=s.ftc)
+        self._gain_sets = {"fault": s.gains, "healthy": s.healthy_gains or s.gains}
+        self._gain_set = "healthy"
+        if s.ftc and s.healthy_gains is not None:
+            self.controller.set_gains(s.healthy_gains)
+        self._w_max = tuple(s.airframe.rotors.speed_max_rad_s)
+        # Saturation feedback (PX4 setSaturationStatus) with --ftc, to the controllers that adapt.
+        self._set_saturation = getattr(self.controller, "set_saturation", None) if s.ftc else None
+        self._next_eff_us = 0
+        self._fdi = None
         self.params = vehicle_params(self.controller, self.commander, self.estimator)
         missions = MissionServer(SYSTEM_ID, AUTOPILOT_COMPONENT, validator=self._validate_mission,
                                  on_change=self._mission_changed, on_set_current=self._set_current)
@@ -171,7 +187,8 @@ class Vehicle:
             self._sim_restarted(time_usec, box)
         self._last_sensor_us = time_usec
         est = self.estimator
-        est.on_sensor(sensor_sample(f))
+        sample = sensor_sample(f)
+        est.on_sensor(sample)
         if not self._origin_known and est.origin is not None:
             self._origin_known = True
             self.commander.set_origin(est.origin)
@@ -184,7 +201,7 @@ class Vehicle:
             last, self._last_control_us = self._last_control_us, time_usec
             self._estimate = estimate
             self._control(time_usec, (time_usec - last) * 1e-6 if last is not None else period * 1e-6,
-                          estimate, now_wall_s)
+                          estimate, now_wall_s, sample)
         armed = self._out is not None and self._out.armed
         self._last_answer = self._actuators.encode(MotorCommand(time_usec, self._motors, armed))
         answer(self._last_answer)
@@ -194,9 +211,10 @@ class Vehicle:
         if self._out is not None:
             self._after_step(time_usec, box, now_wall_s)
 
-    def _control(self, time_usec: int, dt_s: float, estimate, now_wall_s: float) -> None:
+    def _control(self, time_usec: int, dt_s: float, estimate, now_wall_s: float, sample) -> None:
         t_s = time_usec * 1e-6
         self._autostart(t_s)
+        self._fault_step(time_usec, sample)
         thrust = self._wrench.thrust_n if self._flying and self._wrench is not None else 0.0
         out = self.commander.update(t_s, estimate, thrust, now_wall_s)
         self._out = out
@@ -205,11 +223,36 @@ class Vehicle:
             if not self._flying:
                 self.controller.reset()
             self._wrench = self.controller.update(t_s, dt_s, estimate, out.reference)
-            self._motors = self.allocator.allocate(self._wrench).normalized
+            alloc = self.allocator.allocate(self._wrench)
+            self._motors = alloc.normalized
+            if self._set_saturation is not None:
+                self._set_saturation(alloc.unallocated)
         else:
             self._wrench = None
             self._motors = (_IDLE_NORMALIZED,) * 6 if out.armed else _ZERO6
         self._flying = flying
+        self.fault_manager.command(tuple(n * w for n, w in zip(self._motors, self._w_max)))
+
+    def _fault_step(self, time_usec: int, sample) -> None:
+        """The FDI step on this period's IMU sample (before the commander, so its texts and a
+        landing it asks for act in this step), and what the fault manager decided."""
+        c = self.commander
+        est = self._estimate
+        airborne = (c.armed and c.landed_state in (LandedState.IN_AIR, LandedState.LANDING)
+                    and est is not None and -est.p_W_m[2] > _FDI_MIN_ALT_M)
+        fdi = self.fault_manager.step(time_usec, sample.gyro_B_rad_s, sample.accel_B_m_s2, airborne)
+        self._fdi = fdi
+        for severity, text in fdi.texts:
+            c.note(text, severity)
+        if fdi.land:
+            result = c.land()
+            if not result.ok:
+                c.note(f"FTC: landing refused: {result.reason}", Severity.CRITICAL)
+        if self.settings.ftc:
+            if fdi.gain_set != self._gain_set:
+                self._gain_set = fdi.gain_set
+                self.controller.set_gains(self._gain_sets[fdi.gain_set])
+            self.allocator.set_effectiveness(fdi.effectiveness)
 
     def _autostart(self, t_s: float) -> None:
         """Scenario runs: arm and start the stored mission at an exact sim time."""
@@ -237,6 +280,13 @@ class Vehicle:
             c.set_hil_connected(True)
         c.note("Sim restarted: estimator reset")
         self.estimator.reset()
+        self.fault_manager.reset()
+        self._fdi = None
+        self._next_eff_us = 0
+        if self._gain_set != "healthy":
+            self._gain_set = "healthy"
+            self.controller.set_gains(self._gain_sets["healthy"])
+        self.allocator.set_effectiveness((1.0,) * 6)
         self._origin_known = False
         self._out, self._estimate, self._motors, self._flying, self._wrench = None, None, _ZERO6, False, None
         self._next_control_us = self._next_u_us = 0
@@ -261,6 +311,9 @@ class Vehicle:
                 if m.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
                     self._last_gcs_heartbeat_wall = now_wall_s
                 box.gcs.append(self._gcs(m))
+        if self._fdi is not None and time_usec >= self._next_eff_us:
+            self._next_eff_us = time_usec + _EFF_INTERVAL_US
+            box.gcs.extend(self._gcs(m) for m in effectiveness_messages(time_usec // 1000, self._fdi.estimate.k))
         if self._wrench is not None and time_usec >= self._next_u_us:
             self._next_u_us = time_usec + _U_INTERVAL_US
             w = self._wrench
@@ -284,7 +337,8 @@ class Vehicle:
             thrust_ref_norm=(self._wrench.thrust_n / self._thrust_max_n) if self._wrench is not None else None,
             motors_normalized=self._motors, mission_seq=out.mission_current,
             mission_total=out.mission_total,
-            mission_state=_MISSION_STATE[out.mission_state])
+            mission_state=_MISSION_STATE[out.mission_state],
+            motors_ok=self._fdi is None or self._fdi.motors_ok)
 
     def _attitude_reference(self, yaw_rad: float) -> tuple[float, float, float]:
         """The controller's roll/pitch setpoint where it has one (the cascaded baselines report
@@ -356,7 +410,7 @@ class Vehicle:
         return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=c.mode, intended_mode=c.mode,
                                armed=c.armed, landed_state=c.landed_state, hil_connected=hil,
                                gps_fix=hil and self.estimator.origin is not None, estimator_ok=ok,
-                               prearm_ok=ok)
+                               prearm_ok=ok, motors_ok=self._fdi is None or self._fdi.motors_ok)
 
     # -- missions -------------------------------------------------------------
     def _validate_mission(self, items):

@@ -50,6 +50,8 @@ from typing import NamedTuple
 from mqshared.airframe import YAW_SIGN, Airframe
 from autopilot.topics import Wrench
 
+K_FLOOR = 0.05          # set_effectiveness: W^2 is scaled by at most 1 / K_FLOOR (20x)
+
 
 @dataclass(frozen=True)
 class AllocatorConfig:
@@ -78,13 +80,15 @@ class Allocation(NamedTuple):
     normalized: tuple[float, float, float, float, float, float]    # W_cmd / W_max in [0, 1]
     x_rad2_s2: tuple[float, float, float, float, float, float]     # W_cmd^2 before the sqrt
     requested: Wrench
-    # (Kt, Kd, K't, K'd, l Kt, saturation thresholds) of the allocator's nominal model
+    # (Kt, Kd, K't, K'd, l Kt, saturation thresholds, effectiveness k) of the allocator's model
     model: tuple
 
     @property
     def achieved(self) -> Wrench:
+        k1, k2, k3, k4, k5, k6 = self.model[6]
         x1, x2, x3, x4, x5, x6 = self.x_rad2_s2
-        kt, kd, ktc, kdc, lkt, _ = self.model
+        x1, x2, x3, x4, x5, x6 = k1 * x1, k2 * x2, k3 * x3, k4 * x4, k5 * x5, k6 * x6
+        kt, kd, ktc, kdc, lkt, _, _ = self.model
         return Wrench(kt * (x1 + x2 + x3 + x4) + ktc * (x5 + x6), lkt * (x1 - x3),
                       lkt * (x4 - x2), kd * (x2 + x4 - x1 - x3) + kdc * (x5 - x6))
 
@@ -138,8 +142,23 @@ class Allocator:
                         4.0 * self._kt, 2.0 * self._kt, 2.0 * ktc, 2.0 * kdc, 2.0 * self._kd,
                         self._inv_2lkt, self._p_lo, self._p_hi)
         self._null_all = cfg.null_momentum == "all"
-        self._model = (self._kt, self._kd, ktc, kdc, self._lkt, self._xsat)
         self._null_off = cfg.null_momentum == "off"
+        self.set_effectiveness((1.0,) * 6)
+
+    def set_effectiveness(self, k) -> None:
+        """Rotor effectiveness k_i = 1 - beta_i (rotors 1..6) to allocate with, e.g. the autopilot's
+        estimate (PX4's ControlAllocation::setEffectivenessMatrix). The distribution is computed in
+        thrust space with the nominal coefficients (the closed form below) and each rotor's W^2 is
+        then divided by its k_i (floored at K_FLOOR), so that it gives the thrust and reaction
+        torque the closed form meant; a rotor that cannot is clamped at W_max and the shortfall
+        shows in ``unallocated``. All k_i = 1 (the default) is the nominal allocation bit for bit."""
+        k = tuple(float(v) for v in k)
+        if len(k) != 6 or not all(0.0 <= v <= 1.0 for v in k):
+            raise ValueError(f"allocator: effectiveness needs 6 values in [0, 1], got {k!r}")
+        self.effectiveness = k
+        self._scaled = k != (1.0,) * 6
+        self._inv_k = tuple(1.0 / (v if v > K_FLOOR else K_FLOOR) for v in k)
+        self._model = (self._kt, self._kd, self._ktc, self._kdc, self._lkt, self._xsat, k)
 
     @property
     def coax_nominal_speed_rad_s(self) -> float:
@@ -180,6 +199,8 @@ class Allocator:
         # sum s_i W_i = W1 - W2 + W3 - W4 - W5 + W6 = 0 for the airframe's layout.
         if self._null_all:
             c5, c6 = c + q, c - q
+            if self._scaled:            # the pair's speeds as they will be commanded
+                c5, c6 = c5 * self._inv_k[4], c6 * self._inv_k[5]
             m = self._pair_sign * (math.sqrt(0.0 if 0.0 > c5 else c5) - math.sqrt(0.0 if 0.0 > c6 else c6))
         else:
             m = 0.0
@@ -215,18 +236,16 @@ class Allocator:
         q = -room if -room > q else q
         q = room if room < q else q
         m1, m2, m3, m4, m5, m6 = self._xmax
+        x1, x2, x3, x4, x5, x6 = p13 + u2, p24 - u3, p13 - u2, p24 + u3, c + q, c - q
+        if self._scaled:
+            i1, i2, i3, i4, i5, i6 = self._inv_k
+            x1, x2, x3, x4, x5, x6 = x1 * i1, x2 * i2, x3 * i3, x4 * i4, x5 * i5, x6 * i6
         # Clamp into [0, W_max^2] (only reached when saturated).
-        x1 = p13 + u2
         x1 = 0.0 if x1 < 0.0 else m1 if x1 > m1 else x1
-        x2 = p24 - u3
         x2 = 0.0 if x2 < 0.0 else m2 if x2 > m2 else x2
-        x3 = p13 - u2
         x3 = 0.0 if x3 < 0.0 else m3 if x3 > m3 else x3
-        x4 = p24 + u3
         x4 = 0.0 if x4 < 0.0 else m4 if x4 > m4 else x4
-        x5 = c + q
         x5 = 0.0 if x5 < 0.0 else m5 if x5 > m5 else x5
-        x6 = c - q
         x6 = 0.0 if x6 < 0.0 else m6 if x6 > m6 else x6
         sq = math.sqrt
         w1, w2, w3, w4, w5, w6 = sq(x1), sq(x2), sq(x3), sq(x4), sq(x5), sq(x6)

@@ -80,6 +80,9 @@ from autopilot.topics import Wrench
 _PI = math.pi
 _TWO_PI = 2.0 * math.pi
 
+_SAT_THRUST_N = 0.01        # unallocated beyond these counts as saturated (set_saturation)
+_SAT_TORQUE_NM = 1e-4
+
 
 def _opt(default, param: str, lo: float, hi: float, unit: str, doc: str):
     """A gain with a default (an option the paper's form does not have), also a MAVLink parameter."""
@@ -152,8 +155,18 @@ class AT2FBC:
         self._col = np.zeros((4, 1))
         self._leak = np.zeros((4, 1))
         self._pending = None
+        self._frozen = (False, False, False, False)
         self.set_gains(gains)
         self.reset()
+
+    def set_saturation(self, unallocated) -> None:
+        """The wrench the allocator could not give this step (PX4's setSaturationStatus). The
+        adaptive laws of each channel that lost some (z: thrust, phi/theta/psi: torques) do not
+        learn from this step (theta_i and k_i2 hold; the leak still acts), so adaptation does not
+        wind up against a force the rotors cannot make. Called after update(), before adapt()."""
+        u = unallocated
+        self._frozen = (abs(u.thrust_n) > _SAT_THRUST_N, abs(u.roll_nm) > _SAT_TORQUE_NM,
+                        abs(u.pitch_nm) > _SAT_TORQUE_NM, abs(u.yaw_nm) > _SAT_TORQUE_NM)
 
     def set_gains(self, gains: AT2FBCGains) -> None:
         """Live retune; keeps theta_i and k_i2 (the fuzzy grid is rebuilt from the new scales)."""
@@ -315,6 +328,13 @@ class AT2FBC:
         col = self._col
         hg = 0.5 * (dt_s * self._gamma_theta)
         col[0, 0], col[1, 0], col[2, 0], col[3, 0] = hg * s_z, hg * s_phi, hg * s_theta, hg * s_psi
+        frozen = self._frozen
+        if frozen != (False, False, False, False):
+            self._frozen = (False, False, False, False)
+            for i in range(4):
+                if frozen[i]:
+                    col[i, 0] = 0.0
+            tz, tp, tt, ts = (0.0 if f else t for f, t in zip(frozen, (tz, tp, tt, ts)))
         if self._switching:
             self._switching_leak(th, dt_s)
         else:

@@ -133,6 +133,7 @@ class EffectivenessEstimate:
     sigma: tuple[float, ...]
     mass_factor: float               # nominal / true mass, as the thrust row sees it
     updated: bool                    # a filter update happened at this step
+    surprise: float = 0.0            # the update's largest |normalised innovation| of a rotor row
 
 
 class EffectivenessEstimator:
@@ -180,6 +181,7 @@ class EffectivenessEstimator:
         self._cmd = None                 # the command held over the current period
         self._omega_prev = None
         self._mass_jump_pending = False
+        self._surprise = 0.0
         self._open_window()
         self._last = None
 
@@ -195,6 +197,7 @@ class EffectivenessEstimator:
     def step(self, time_usec: int, gyro_B_rad_s, accel_B_m_s2, airborne: bool) -> EffectivenessEstimate:
         """The IMU sample at the end of the period the last command was held over."""
         updated = False
+        self._surprise = 0.0
         if self._cmd is not None and self._w is not None:
             xbar, w_end = self._advance_motors()
             if airborne:
@@ -267,8 +270,9 @@ class EffectivenessEstimator:
              iy * (omega[1] - w0[1]) / (n * h) - self._known[1] * inv_n,
              iz * (omega[2] - w0[2]) / (n * h) - self._known[2] * inv_n)
         g = self._fc.x[2]
-        self._torque_row(self._f13, y[0], g * self._roll[0] * xb[0], g * self._roll[2] * xb[2], self._r_roll)
-        self._torque_row(self._f24, y[1], g * self._pitch[1] * xb[1], g * self._pitch[3] * xb[3], self._r_pitch)
+        z1 = self._torque_row(self._f13, y[0], g * self._roll[0] * xb[0], g * self._roll[2] * xb[2], self._r_roll)
+        z2 = self._torque_row(self._f24, y[1], g * self._pitch[1] * xb[1], g * self._pitch[3] * xb[3],
+                              self._r_pitch)
         # yaw and thrust: rotors 5, 6 and the mass factor; the peripherals' parts as estimated
         k1, k3 = self._f13.x
         k2, k4 = self._f24.x
@@ -302,13 +306,15 @@ class EffectivenessEstimator:
             jumpable = ()
         self._mass_jump_pending = thrust_jump and not yaw_jump
         f.update("thrust", ht, residual, self._r_thrust, jump, jv, jumpable, both_ways=(2,))
+        self._surprise = max(abs(z1), abs(z2), abs(z))
         return True
 
-    def _torque_row(self, f: "_Filter", y: float, ha: float, hb: float, r: float) -> None:
+    def _torque_row(self, f: "_Filter", y: float, ha: float, hb: float, r: float) -> float:
         """Roll or pitch: y = ha k_a + hb k_b (ha, hb already carry the scale factor)."""
         cfg = self.config
         f.predict((cfg.q_k, cfg.q_k), cfg.var_max)
-        f.update("torque", (ha, hb), y - ha * f.x[0] - hb * f.x[1], r, cfg.jump_sigma, cfg.jump_var, (0, 1))
+        return f.update("torque", (ha, hb), y - ha * f.x[0] - hb * f.x[1], r, cfg.jump_sigma, cfg.jump_var,
+                        (0, 1))
 
     def _estimate(self, time_usec: int, updated: bool) -> EffectivenessEstimate:
         (k1, k3), (k2, k4), (k5, k6, c) = self._f13.x, self._f24.x, self._fc.x
@@ -316,4 +322,5 @@ class EffectivenessEstimator:
         var = (p13[0][0], p24[0][0], p13[1][1], p24[1][1], pc[0][0], pc[1][1])
         k = tuple(1.0 if x > 1.0 else x for x in (k1, k2, k3, k4, k5, k6))
         return EffectivenessEstimate(time_usec, k,
-                                     tuple(math.sqrt(v if v > 0.0 else 0.0) for v in var), c, updated)
+                                     tuple(math.sqrt(v if v > 0.0 else 0.0) for v in var), c, updated,
+                                     self._surprise)

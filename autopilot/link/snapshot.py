@@ -52,3 +52,4 @@ class VehicleSnapshot:
     mission_total: int = 0                       # len(MissionServer.mission)
     mission_state: int = mavlink.MISSION_STATE_NO_MISSION   # MISSION_STATE, from the navigator
     load_permille: int = 0                       # control-loop time used / period x 1000 (0 = not measured)
+    motors_ok: bool = True                       # no rotor degraded or lost (FDI; SYS_STATUS MOTOR_OUTPUTS health)

@@ -70,6 +70,8 @@ def sys_status(s: VehicleSnapshot):
     enabled = _SENSORS | _GPS | _AHRS | _PREARM | (_CONTROL if s.armed else 0)
     health = ((_SENSORS | _CONTROL if s.hil_connected else 0) | (_GPS if s.hil_connected and s.gps_fix else 0)
               | (_AHRS if s.estimator_ok else 0) | (_PREARM if s.prearm_ok else 0) | _FENCE_OK)
+    if not s.motors_ok:                 # a rotor degraded or lost (autopilot/fault_manager.py)
+        health &= ~mavlink.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
     # voltage UINT16_MAX, current -1, remaining -1: "not sent by autopilot" (no battery model)
     return mavlink.MAVLink_sys_status_message(present, enabled, health, _clamp(s.load_permille, 0, 1000),
                                               UINT16_MAX, -1, -1, 0, 0, 0, 0, 0, 0, 0, 0, 0)

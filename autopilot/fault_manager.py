@@ -1,0 +1,144 @@
+"""The fault manager: what the vehicle does about the rotor-effectiveness estimate.
+
+Owns: a small state machine beside the commander, fed by the FDI layer
+(autopilot/fdi/): every control period it steps the effectiveness estimator
+with the raw IMU, turns its decisions into operator texts, and decides
+- the gain set: ``healthy`` (fast gains) until a rotor is degraded or lost,
+  then ``fault`` (the fault-tolerant bounds), switched in the same step as the
+  decision (issue 10: the fast gains crash unless switched within ~30 ms);
+- the allocation's effectiveness: k_hat of every DEGRADED rotor, 1 else. A LOST
+  rotor is left at 1: dividing its W^2 by k < 0.25 commands it at W_max, and the
+  allocator's momentum null (autopilot/allocation) then no longer holds - measured
+  (bench/ftc_campaign.py, Task 1 on truth): passing k1 = k2 = 0.05 drifts 100+ m,
+  leaving them at 1 flies x IAE 7.0; the controller's adaptation takes the rest;
+- a feasibility verdict for yaw-holding hover with the ESTIMATED k (as
+  ``mq-sim feasibility`` asks of the true beta; autopilot/fdi/feasibility.py);
+  infeasible -> the commander is asked to land (a controlled descent), with
+  a CRITICAL text saying why. A spinning mode (another issue) would plug in here.
+States: NOMINAL -> SUSPECT (the estimator's innovation jumped beyond
+``suspect_sigma``: the fault-tolerant gains at once, a window after the fault,
+before any decision; back to NOMINAL after ``suspect_hold_s`` without one) ->
+FAULT (a rotor degraded/lost, hover feasible) -> LANDING (infeasible; latched
+for the flight). A rotor that recovers brings FAULT back
+to NOMINAL (and the fast gains) only when every rotor is healthy again.
+Every transition is a text (the vehicle sends it as STATUSTEXT; the tlog has it).
+
+``active`` False: monitor only (estimate, decisions, texts, health bit), no
+gain switch, no effectiveness to the allocator, no landing.
+Must not: import pymavlink, sockets, clocks or files, or print.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import Enum
+
+from autopilot.commander_types import Severity
+from autopilot.fdi.decision import DecisionConfig, RotorDecisions, RotorHealth
+from autopilot.fdi.effectiveness import EffectivenessConfig, EffectivenessEstimate, EffectivenessEstimator
+from autopilot.fdi.feasibility import hover_feasibility
+from mqshared.airframe import N_ROTORS, Airframe
+
+HEALTHY_K = (1.0,) * N_ROTORS
+
+
+class FtcState(str, Enum):
+    NOMINAL = "nominal"
+    SUSPECT = "suspect"                 # an abrupt residual, no decision yet: fault-tolerant gains
+    FAULT = "fault"
+    LANDING = "landing"
+
+
+@dataclass(frozen=True, slots=True)
+class FaultStatus:
+    """What one step decided (immutable)."""
+
+    estimate: EffectivenessEstimate
+    health: tuple[RotorHealth, ...]
+    state: FtcState
+    gain_set: str                       # "healthy" or "fault"
+    effectiveness: tuple[float, ...]    # for the allocator (1 = nominal)
+    texts: tuple[tuple[Severity, str], ...]
+    land: bool                          # ask the commander to land now (once)
+
+    @property
+    def motors_ok(self) -> bool:
+        return all(h is RotorHealth.HEALTHY for h in self.health)
+
+
+class FaultManager:
+    def __init__(self, airframe: Airframe, period_s: float, active: bool = False,
+                 estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
+                 min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0):
+        self.airframe = airframe
+        self.active = active
+        self._estimator = EffectivenessEstimator(airframe, period_s, estimator)
+        self._decisions = RotorDecisions(decisions)
+        self._min_torque_nm = min_torque_nm
+        self._suspect_sigma = suspect_sigma
+        self._suspect_hold_us = round(suspect_hold_s * 1e6)
+        self.reset()
+
+    def reset(self) -> None:
+        self._estimator.reset()
+        self._decisions.reset()
+        self.state = FtcState.NOMINAL
+        self.status = None
+        self._suspect_since = 0
+
+    def command(self, w_cmd_rad_s) -> None:
+        """The rotor speed commands (rad/s) sent for the period starting now."""
+        self._estimator.command(w_cmd_rad_s)
+
+    def step(self, time_usec: int, gyro_B_rad_s, accel_B_m_s2, airborne: bool) -> FaultStatus:
+        est = self._estimator.step(time_usec, gyro_B_rad_s, accel_B_m_s2, airborne)
+        texts = []
+        land = False
+        changes = self._decisions.update(est) if est.updated else []
+        for d in changes:
+            if d.health is RotorHealth.LOST:
+                texts.append((Severity.CRITICAL, f"Motor {d.motor} lost: effectiveness {d.k:.2f}"))
+            elif d.health is RotorHealth.DEGRADED:
+                texts.append((Severity.WARNING, f"Motor {d.motor} degraded: effectiveness {d.k:.2f}"))
+            else:
+                texts.append((Severity.NOTICE, f"Motor {d.motor} healthy again: effectiveness {d.k:.2f}"))
+        health = tuple(self._decisions.health)
+        if changes and self.state is not FtcState.LANDING:
+            land = self._transition(est, health, texts)
+        self._suspicion(est, time_usec, texts)
+        if self.state is FtcState.NOMINAL or not self.active:
+            eff = HEALTHY_K
+        else:
+            eff = tuple(k if h is RotorHealth.DEGRADED else 1.0 for h, k in zip(health, est.k))
+        gain_set = "fault" if self.active and self.state is not FtcState.NOMINAL else "healthy"
+        self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active)
+        return self.status
+
+    def _suspicion(self, est, time_usec: int, texts) -> None:
+        if self.state is FtcState.NOMINAL and est.surprise > self._suspect_sigma:
+            self.state, self._suspect_since = FtcState.SUSPECT, time_usec
+            texts.append((Severity.WARNING, f"FTC: abrupt rotor-model residual ({est.surprise:.0f} sigma): "
+                          + ("fault-tolerant gains" if self.active else "monitor only")))
+        elif self.state is FtcState.SUSPECT and time_usec - self._suspect_since >= self._suspect_hold_us:
+            self.state = FtcState.NOMINAL
+            texts.append((Severity.NOTICE, "FTC: no rotor fault confirmed: nominal gains"
+                          if self.active else "FTC: no rotor fault confirmed"))
+
+    def _transition(self, est, health, texts) -> bool:
+        faulty = any(h is not RotorHealth.HEALTHY for h in health)
+        if not faulty:
+            if self.state in (FtcState.FAULT, FtcState.SUSPECT):
+                self.state = FtcState.NOMINAL
+                texts.append((Severity.NOTICE, "FTC: every rotor healthy: nominal gains"
+                              if self.active else "FTC: every rotor healthy"))
+            return False
+        verdict = hover_feasibility(self.airframe, est.k, est.mass_factor, self._min_torque_nm)
+        if not verdict.feasible:
+            self.state = FtcState.LANDING
+            texts.append((Severity.CRITICAL, f"FTC: hover infeasible with the estimated effectiveness "
+                          f"({verdict.reason}): " + ("landing" if self.active else "monitor only, not acting")))
+            return True
+        if self.state in (FtcState.NOMINAL, FtcState.SUSPECT):
+            self.state = FtcState.FAULT
+            texts.append((Severity.WARNING, "FTC: rotor fault, hover feasible: fault-tolerant gains"
+                          if self.active else "FTC: rotor fault, hover feasible (monitor only)"))
+        return False

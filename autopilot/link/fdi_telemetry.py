@@ -1,0 +1,20 @@
+"""MAVLink for the rotor-effectiveness estimate: NAMED_VALUE_FLOAT MOT1_EFF..MOT6_EFF.
+
+Owns: the names and the encoding (MAVLink has no standard effectiveness message;
+QGroundControl's MAVLink Inspector plots NAMED_VALUE_FLOAT). Values are k_i = 1 - beta_i
+as the autopilot estimates it, in [0, 1]. The decisions go out as STATUSTEXT
+(autopilot/fault_manager.py's texts) and the SYS_STATUS motor-outputs health bit
+(autopilot/link/telemetry.py).
+"""
+from __future__ import annotations
+
+from mqshared.mavlink_ids import mavlink
+
+EFF_NAMES = tuple(f"MOT{i}_EFF".encode() for i in range(1, 7))
+
+
+def effectiveness_messages(time_boot_ms: int, k) -> list:
+    """One NAMED_VALUE_FLOAT per rotor, k clipped to [0, 1]."""
+    ms = time_boot_ms & 0xFFFFFFFF
+    return [mavlink.MAVLink_named_value_float_message(ms, name, min(max(float(v), 0.0), 1.0))
+            for name, v in zip(EFF_NAMES, k)]

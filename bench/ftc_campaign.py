@@ -1,0 +1,192 @@
+"""Benchmark (not a test): active fault tolerance (issue 10) measured over scenarios, seeds and faults.
+
+Flies, in ONE process and without sockets, what mq-scenario flies (the sim from
+sim.app.build_simulation, the vehicle autopilot.vehicle.Vehicle, the same encoded
+HIL datagrams; bench/task1_seeds.py explains the set-up), on the Task 1 path
+(configs/missions/task1_rectangle.yaml, mission start at 3 s sim time), with the
+fault manager ACTIVE (--ftc: fast gains while healthy, fault-tolerant gains,
+effectiveness-aware allocation, landing when hover is infeasible) or monitor-only
+(today's behaviour with the estimate reported).
+
+Per flight: IAE over 30 s from the mission start (ground/report.py's axes: truth
+minus reference, phi/theta against 0, psi wrapped), crash, the largest tilt, the
+landed state and the FDI figures per rotor: the first decision (delay after the
+fault), the final estimate against the true beta, the time until
+|beta_hat - beta| < 0.05 for good, and false alarms (a decision on a rotor
+without a fault, or before its fault).
+
+    python bench/ftc_campaign.py SUITE [--jobs 2]
+SUITES: healthy, task1, task3, wind, survival, fdi, infeasible (see SUITES below).
+LAST line: ``ftc_<suite>_failures=<n>`` (flights that broke what the suite checks).
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from task1_seeds import MISSION, START_S, wire_items  # noqa: E402
+
+from autopilot.fdi.decision import RotorHealth  # noqa: E402
+from autopilot.settings import load_settings  # noqa: E402
+from autopilot.vehicle import Vehicle  # noqa: E402
+from ground.missions_format import load_mission  # noqa: E402
+from mqshared.airframe import load_airframe  # noqa: E402
+from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink  # noqa: E402
+from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation  # noqa: E402
+from sim.config import load_sim_config  # noqa: E402
+from sim.faults import FaultEvent, FaultSchedule, PlantChange  # noqa: E402
+from sim.link.codec import Encoder, split_actuator_controls  # noqa: E402
+
+AXES = ("x", "y", "z", "phi", "theta", "psi")
+TASK1 = ((15.0, 1, 0.95), (15.0, 2, 0.95), (15.0, 5, 0.5))
+TASK3 = ((10.0, 1.2, 1.2), (20.0, 1.0, 1.0))
+WIND = {"SIM_WIND_SPD": 3.0, "SIM_WIND_DIR": 270.0, "SIM_WIND_TURB": 1.0, "SIM_DRAG_CDA": 0.05}
+
+
+@dataclasses.dataclass(frozen=True)
+class Job:
+    label: str
+    ftc: bool = True
+    estimator: str = "truth"
+    noise: bool = False
+    seed: int = 1
+    faults: tuple = ()
+    plant_changes: tuple = ()
+    wind: tuple = ()                     # sim parameter (name, value) pairs
+    duration_s: float = 30.0
+    run_s: float = 40.0
+
+
+def fly(job: Job) -> dict:
+    schedule = FaultSchedule(tuple(FaultEvent(START_S + t, m, b) for t, m, b in job.faults),
+                             tuple(PlantChange(START_S + t, a, b) for t, a, b in job.plant_changes))
+    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
+                           schedule, job.seed, job.noise, wind=dict(job.wind))
+    vehicle = Vehicle(load_settings("at2fbc", job.estimator, autostart_at_s=START_S, ftc=job.ftc))
+    if not vehicle.commander.set_mission(wire_items(load_mission(MISSION))).ok:
+        raise SystemExit("the vehicle refused the Task 1 mission")
+    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
+    armed_bit = mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    t_end = START_S + job.run_s
+    rows, est_rows, decisions, texts = [], [], [], []
+    tilt_max = 0.0
+    prev = [RotorHealth.HEALTHY] * 6
+    while sim.time_usec * 1e-6 <= t_end + 1e-9 and not sim.plant.crashed:
+        truth, reading, gps = sim.sense()
+        parts = [enc.hil_sensor(reading)]
+        if gps is not None:
+            parts.append(enc.hil_gps(gps))
+        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
+        box = vehicle.on_hil_datagram(b"".join(parts), 0.0)
+        texts += [line for line in box.log if line.startswith(("Motor", "FTC"))]
+        found, _ = split_actuator_controls(box.hil[0])
+        _, _, controls, mode = found[0]
+        t = sim.time_usec * 1e-6
+        out, fdi = vehicle._out, vehicle._fdi
+        if t >= START_S - 1e-9 and out is not None and out.armed:
+            ref = out.reference
+            rows.append((t, *np.subtract(truth.p_W_m, ref.p_W_m), *truth.euler_rad[:2],
+                         math.remainder(truth.euler_rad[2] - ref.yaw_rad, 2.0 * math.pi)))
+            if not truth.on_ground:
+                tilt_max = max(tilt_max, math.acos(max(-1.0, min(1.0, math.cos(truth.euler_rad[0])
+                                                                   * math.cos(truth.euler_rad[1])))))
+        if fdi is not None:
+            est_rows.append((t, *fdi.estimate.k))
+            for i, h in enumerate(fdi.health):
+                if h is not prev[i]:
+                    decisions.append((t - START_S, i + 1, h.value))
+            prev = list(fdi.health)
+        sim.advance(sim.command_from_controls(controls[:6], bool(mode & armed_bit)))
+    a = np.array(rows)
+    sel = a[:, 0] <= START_S + job.duration_s + 1e-9
+    iae = {ax: float(np.trapezoid(np.abs(a[sel, i + 1]), a[sel, 0])) for i, ax in enumerate(AXES)}
+    e = np.array(est_rows)
+    return {"job": job, "iae": iae, "crashed": sim.plant.crashed, "crash": sim.plant.crash_reason,
+            "tilt_max_deg": math.degrees(tilt_max), "on_ground": sim.plant.truth().on_ground,
+            "fdi": fdi_figures(job, e, decisions), "decisions": decisions, "texts": texts,
+            "completed": vehicle._out.mission_current + 1 >= vehicle._out.mission_total}
+
+
+def fdi_figures(job: Job, e: np.ndarray, decisions) -> dict:
+    """Per rotor: true beta, final estimate, detection delay, time to |beta_hat - beta| < 0.05, false alarms."""
+    out = {}
+    t = e[:, 0] - START_S
+    for m in range(1, 7):
+        events = [(ft, b) for ft, mm, b in job.faults if mm == m]
+        beta = events[-1][1] if events else 0.0
+        t_fault = events[0][0] if events else None
+        k_hat = e[:, m]
+        err = np.abs((1.0 - k_hat) - beta)
+        mine = [(td, h) for td, mm, h in decisions if mm == m]
+        false = [d for d in mine if t_fault is None or d[0] < t_fault]
+        delay = next((td - t_fault for td, h in mine if t_fault is not None and td >= t_fault), None)
+        settle = None
+        if t_fault is not None:
+            after = t >= t_fault
+            bad = np.nonzero(after & (err >= 0.05))[0]
+            settle = 0.0 if bad.size == 0 else (float(t[bad[-1]] - t_fault) if bad[-1] + 1 < len(t) else None)
+        out[m] = {"beta": beta, "beta_hat_final": float(1.0 - k_hat[-1]), "delay_s": delay,
+                  "time_to_0.05_s": settle, "false_alarms": len(false)}
+    return out
+
+
+def _row(r: dict) -> str:
+    j = r["job"]
+    iae = " ".join(f"{r['iae'][a]:7.3f}" for a in AXES)
+    state = "CRASH " + r["crash"] if r["crashed"] else ("landed" if r["on_ground"] else "airborne")
+    fa = sum(f["false_alarms"] for f in r["fdi"].values())
+    det = " ".join(f"m{m}:{f['delay_s']:.3f}s/b^{f['beta_hat_final']:.2f}" for m, f in r["fdi"].items()
+                   if f["delay_s"] is not None)
+    return (f"{j.label:38s} ftc={'on ' if j.ftc else 'off'} {iae}  tilt {r['tilt_max_deg']:5.1f}  {state:9s} "
+            f"false {fa}  {det}")
+
+
+def suites():
+    s = {}
+    s["healthy"] = [Job(f"healthy truth ftc={f}", ftc=f) for f in (False, True)]
+    s["task1"] = [Job(f"task1 truth", ftc=f, faults=TASK1) for f in (False, True)] + \
+        [Job(f"task1 ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n, faults=TASK1)
+         for f in (False, True) for n in (1, 2, 3)]
+    s["task3"] = [Job("task3 truth", ftc=f, plant_changes=TASK3) for f in (False, True)]
+    s["wind"] = [Job("healthy wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items())) for f in (False, True)] + \
+        [Job("task1 wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items()), faults=TASK1) for f in (False, True)]
+    s["survival"] = [Job(f"beta12={b} at {tf}", ftc=f, faults=((tf, 1, b), (tf, 2, b), (tf, 5, 0.5)))
+                     for f in (False, True) for b in (0.9, 0.95, 0.97) for tf in (12.5, 15.0, 17.5, 22.5)]
+    s["fdi"] = [Job(f"rotor {m} beta {b}", faults=((15.0, m, b),)) for m in (1, 2, 3, 4) for b in (0.3, 0.6, 0.9)] + \
+        [Job(f"rotor {m} beta {b}", faults=((15.0, m, b),)) for m in (5, 6) for b in (0.2, 0.35, 0.5)] + \
+        [Job(f"rotor {m} beta 1 (total)", faults=((15.0, m, 1.0),)) for m in (1, 5)]
+    s["infeasible"] = [Job(f"rotor {m} lost", ftc=f, faults=((15.0, m, 1.0),)) for f in (False, True)
+                       for m in (1, 2, 5, 6)] + \
+        [Job("rotors 1+3 lost", ftc=f, faults=((15.0, 1, 1.0), (15.0, 3, 1.0))) for f in (False, True)]
+    return s
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("suite", choices=sorted(suites()))
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--texts", action="store_true", help="print the FDI/FTC texts of each flight")
+    args = ap.parse_args(argv)
+    jobs = suites()[args.suite]
+    with ProcessPoolExecutor(max(1, args.jobs)) as pool:
+        results = list(pool.map(fly, jobs))
+    print(f"suite {args.suite}: Task 1 path, IAE over 30 s from the mission start: " + " ".join(AXES))
+    for r in results:
+        print(_row(r))
+        if args.texts:
+            for line in r["texts"]:
+                print("      " + line)
+    failures = sum(1 for r in results if r["crashed"] or r["tilt_max_deg"] > 60.0)
+    print(f"ftc_{args.suite}_failures={failures}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
