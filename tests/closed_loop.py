@@ -110,9 +110,13 @@ def estimate_from_truth(tr) -> StateEstimate:
 def fly(controller: str = "at2fbc", reference=task1_reference, t_end_s: float = 30.0,
         model: str = "rigid", faults=(), start_p_W_m=(0.0, 0.0, 0.0), start_yaw_rad: float = 0.0,
         gains=None, ctrl_hz: float = 250.0, physics_dt_s: float = 0.001,
-        allocator_config: AllocatorConfig | None = None, estimate=estimate_from_truth) -> Flight:
+        allocator_config: AllocatorConfig | None = None, estimate=estimate_from_truth,
+        plant_changes=(), on_step=None) -> Flight:
     """Fly ``controller`` (a name) from rest at ``start_p_W_m`` (airborne, trimmed, iff z < 0);
-    ``estimate(truth) -> StateEstimate`` is what the controller sees (default: exact truth)."""
+    ``estimate(truth) -> StateEstimate`` is what the controller sees (default: exact truth).
+    ``plant_changes``: (t_s, mass_scale, inertia_scale) events on the plant. ``on_step(t_s,
+    truth, allocation)``, when given, is called each control step after the allocation (an
+    observer such as the FDI layer: it gets the truth's IMU quantities and the commands)."""
     nominal = load_airframe(NOMINAL_AIRFRAME)
     ctl = make_controller(controller, nominal, gains if gains is not None else load_gains(controller))
     alloc = Allocator(nominal, allocator_config)
@@ -125,17 +129,24 @@ def fly(controller: str = "at2fbc", reference=task1_reference, t_end_s: float = 
     dt = sub * physics_dt_s
     n = int(round(t_end_s / dt))
     pending = sorted(faults)
+    changes = sorted(plant_changes)
     rec = {k: [] for k in ("t", "p", "e", "rp", "ry", "w", "u")}
     for k in range(n + 1):
         t = k * dt
         while pending and pending[0][0] <= t + 1e-9:
             _, motor, beta = pending.pop(0)
             plant.set_loss(motor, beta)
+        while changes and changes[0][0] <= t + 1e-9:
+            _, mass_scale, inertia_scale = changes.pop(0)
+            plant.set_mass_inertia_scale(mass_scale, inertia_scale)
         tr = plant.truth()
         est = estimate(tr)
         ref = reference(t)
         u = ctl.update(t, dt, est, ref)
-        cmd = alloc.allocate(u).w_cmd_rad_s
+        allocation = alloc.allocate(u)
+        cmd = allocation.w_cmd_rad_s
+        if on_step is not None:
+            on_step(t, tr, allocation)
         rec["t"].append(t)
         rec["p"].append(tr.p_W_m)
         rec["e"].append(est.euler_rad)

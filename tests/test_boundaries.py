@@ -13,12 +13,13 @@ PURE = (
     "autopilot/commander_types.py", "autopilot/tuning.py", "mqshared/px4_modes.py",
     "mqshared/strict_yaml.py", "mqshared/params.py", "mqshared/airframe.py", "mqshared/mission_item.py",
     "mqshared/rotations.py", "mqshared/geo.py", "sim/simulation.py", "sim/config.py",
+    "autopilot/fdi", "autopilot/fault_manager.py", "sim/physics/wind.py",
 )
 IMPURE_MODULES = {"pymavlink", "socket", "time", "threading", "asyncio", "select", "subprocess"}
 # The layers that compute a flight read no files either: each program's settings/wiring module loads
 # their data (autopilot/settings.py, sim/app.py) and hands them frozen dataclasses.
 NO_FILES = ("autopilot/control", "autopilot/allocation", "autopilot/estimation", "autopilot/navigation",
-            "autopilot/mission", "sim/physics")
+            "autopilot/mission", "sim/physics", "autopilot/fdi", "autopilot/fault_manager.py")
 FILE_MODULES = {"pathlib", "io", "os", "shutil", "glob", "importlib", "tempfile", "mqshared.resources"}
 FILE_CALLS = {"open", "read_text", "read_bytes", "write_text", "write_bytes", "load_file", "load_airframe"}
 
@@ -102,3 +103,60 @@ def test_checker_sees_a_violation(tmp_path):
     f = tmp_path / "x.py"
     f.write_text("import socket\nfrom autopilot.control import at2fbc\n")
     assert imported_roots(f) == {"socket", "autopilot"}
+
+
+# The rotor-effectiveness estimator and the fault manager see only what the vehicle has (issue 10):
+# the IMU, their own commands, the nominal airframe. Their imports are an allowlist, and no name
+# or text of theirs refers to the plant's faults, the schedule or the sim's parameters.
+FDI_FILES = ("autopilot/fdi", "autopilot/fault_manager.py")
+FDI_IMPORTS = {"__future__", "math", "dataclasses", "enum", "itertools", "mqshared.airframe",
+               "autopilot.commander_types", "autopilot.fdi", "autopilot.fdi.decision",
+               "autopilot.fdi.effectiveness", "autopilot.fdi.feasibility"}
+FDI_FORBIDDEN = ("SIM_", "set_loss", "losses", "schedule", "FaultEvent", "PlantChange", "truth",
+                 "GroundTruth", "mass_scale", "inertia_scale", "on_truth")
+
+
+def fdi_leaks(source: str) -> list[str]:
+    bad = []
+    for node in ast.walk(ast.parse(source)):
+        if isinstance(node, ast.Import):
+            bad += [f"line {node.lineno}: import {a.name}" for a in node.names if a.name not in FDI_IMPORTS]
+        elif isinstance(node, ast.ImportFrom) and (node.level or node.module not in FDI_IMPORTS):
+            bad.append(f"line {node.lineno}: from {node.module}")
+        names = []
+        if isinstance(node, ast.Name):
+            names.append(node.id)
+        elif isinstance(node, ast.Attribute):
+            names.append(node.attr)
+        elif isinstance(node, ast.arg):
+            names.append(node.arg)
+        elif isinstance(node, ast.Constant) and isinstance(node.value, str) and not isinstance(
+                getattr(node, "parent", None), ast.Expr):
+            names.append(node.value)
+        bad += [f"line {node.lineno}: {n!r}" for n in names for word in FDI_FORBIDDEN if word in n]
+    return bad
+
+
+def _strip_docstrings(source: str) -> str:
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if isinstance(body, list) and body and isinstance(body[0], ast.Expr) and \
+                isinstance(body[0].value, ast.Constant) and isinstance(body[0].value.value, str):
+            body[0] = ast.Pass()
+    return ast.unparse(tree)
+
+
+@pytest.mark.parametrize("rel", FDI_FILES)
+def test_fdi_never_sees_the_plants_faults(rel):
+    files = py_files(rel)
+    assert files
+    bad = [f"{f.relative_to(ROOT)} {v}" for f in files for v in fdi_leaks(_strip_docstrings(f.read_text()))]
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("source", ["import sim.physics\n", "from ground import report\n",
+                                    "x = sim.params.get('SIM_MOT1_LOSS')\n", "def f(losses): pass\n",
+                                    "k = plant.truth().omega_B_rad_s\n", "import numpy\n"])
+def test_fdi_checker_sees_each_leak(source):
+    assert fdi_leaks(source)
