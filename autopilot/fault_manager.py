@@ -14,7 +14,8 @@ with the raw IMU, turns its decisions into operator texts, and decides
 - a feasibility verdict for yaw-holding hover with the ESTIMATED k (as
   ``mq-sim feasibility`` asks of the true beta; autopilot/fdi/feasibility.py);
   infeasible -> the commander is asked to land (a controlled descent), with
-  a CRITICAL text saying why. A spinning mode (another issue) would plug in here.
+  a CRITICAL text saying why, and a lost peripheral rotor's partner is switched
+  off for the descent (see _transition). A spinning mode (another issue) would plug in here.
 States: NOMINAL -> SUSPECT (the estimator's innovation jumped beyond
 ``suspect_sigma``: the fault-tolerant gains at once, a window after the fault,
 before any decision; back to NOMINAL after ``suspect_hold_s`` without one) ->
@@ -39,6 +40,7 @@ from autopilot.fdi.feasibility import hover_feasibility
 from mqshared.airframe import N_ROTORS, Airframe
 
 HEALTHY_K = (1.0,) * N_ROTORS
+_OPPOSITE = {0: 2, 2: 0, 1: 3, 3: 1}      # peripheral rotor index -> the one across (1-3, 2-4)
 
 
 class FtcState(str, Enum):
@@ -84,6 +86,7 @@ class FaultManager:
         self.state = FtcState.NOMINAL
         self.status = None
         self._suspect_since = 0
+        self._off = set()
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -109,6 +112,8 @@ class FaultManager:
             eff = HEALTHY_K
         else:
             eff = tuple(k if h is RotorHealth.DEGRADED else 1.0 for h, k in zip(health, est.k))
+            if self.state is FtcState.LANDING:
+                eff = tuple(0.0 if i in self._off else e for i, e in enumerate(eff))
         gain_set = "fault" if self.active and self.state is not FtcState.NOMINAL else "healthy"
         self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active)
         return self.status
@@ -134,6 +139,11 @@ class FaultManager:
         verdict = hover_feasibility(self.airframe, est.k, est.mass_factor, self._min_torque_nm)
         if not verdict.feasible:
             self.state = FtcState.LANDING
+            # A lost peripheral rotor leaves its axis' torque one way only: its partner across
+            # the arm is switched off too, so that axis has no torque at all (rotors 1+3 lost
+            # fly and land; measured, bench/ftc_campaign.py infeasible), for the descent.
+            lost = [i for i, h in enumerate(health[:4]) if h is RotorHealth.LOST]
+            self._off = set(lost) | {_OPPOSITE[i] for i in lost}
             texts.append((Severity.CRITICAL, f"FTC: hover infeasible with the estimated effectiveness "
                           f"({verdict.reason}): " + ("landing" if self.active else "monitor only, not acting")))
             return True

@@ -151,13 +151,15 @@ class Allocator:
         thrust space with the nominal coefficients (the closed form below) and each rotor's W^2 is
         then divided by its k_i (floored at K_FLOOR), so that it gives the thrust and reaction
         torque the closed form meant; a rotor that cannot is clamped at W_max and the shortfall
-        shows in ``unallocated``. All k_i = 1 (the default) is the nominal allocation bit for bit."""
+        shows in ``unallocated``. k_i = 0 switches rotor i off. All k_i = 1 (the default) is the
+        nominal allocation bit for bit."""
         k = tuple(float(v) for v in k)
         if len(k) != 6 or not all(0.0 <= v <= 1.0 for v in k):
             raise ValueError(f"allocator: effectiveness needs 6 values in [0, 1], got {k!r}")
         self.effectiveness = k
         self._scaled = k != (1.0,) * 6
-        self._inv_k = tuple(1.0 / (v if v > K_FLOOR else K_FLOOR) for v in k)
+        # k = 0 is a rotor switched off (e.g. the partner of a lost one): commanded to 0.
+        self._inv_k = tuple(0.0 if v == 0.0 else 1.0 / (v if v > K_FLOOR else K_FLOOR) for v in k)
         self._model = (self._kt, self._kd, self._ktc, self._kdc, self._lkt, self._xsat, k)
 
     @property
