@@ -6,7 +6,11 @@ warm-up. The machine is shared (other processes steal the CPU in bursts), so the
 steps are timed in BLOCKS blocks and the figure is the lowest block median, with
 the median over all steps alongside. Prints one line per controller and, LAST,
 ``at2fbc_step_us=<lowest block median>`` (the AT2FBC step: four IT2 systems with
-exact KM, adaptive laws and allocation). Run: python bench/controller.py
+exact KM, adaptive laws and allocation), with the FDI step beside it just before
+(``fdi_step_us``: the rotor-effectiveness estimator and the fault manager, one
+control period of autopilot/fault_manager.py on the same seeded hover states, the
+IMU being their body rates and a hover specific force; issue 10's budget is 30 us).
+Run: python bench/controller.py
 """
 from __future__ import annotations
 
@@ -92,6 +96,31 @@ def bank_us(data) -> tuple[float, float]:
     return lowest_block(general), lowest_block(fast)
 
 
+def fdi_us(data) -> tuple[float, float]:
+    """(lowest block median, overall median) of one FaultManager step + command, in microseconds."""
+    from autopilot.fault_manager import FaultManager
+    nominal = load_airframe(ROOT / "configs" / "autopilot" / "nominal_airframe.yaml")
+    fm = FaultManager(nominal, 0.004, active=True)
+    alloc = Allocator(nominal)
+    ctl = make_controller("at2fbc", nominal, load_gains("at2fbc"))
+    cmds = [alloc.allocate(ctl.update(k * 0.004, 0.004, est, ref)).w_cmd_rad_s for k, (est, ref) in enumerate(data)]
+    rng = np.random.default_rng(11)
+    accel = [(float(a), float(b), -9.81 + float(c)) for a, b, c in rng.normal(0.0, 0.05, (len(data), 3))]
+    step, command = fm.step, fm.command
+    clock = time.perf_counter_ns
+    times = []
+    for k, (est, _) in enumerate(data):
+        gyro = est.omega_B_rad_s
+        t0 = clock()
+        step(k * 4000, gyro, accel[k], True)
+        command(cmds[k])
+        times.append(clock() - t0)
+    timed = times[WARMUP:]
+    size = len(timed) // BLOCKS
+    blocks = [statistics.median(timed[i * size:(i + 1) * size]) for i in range(BLOCKS)]
+    return min(blocks) / 1000.0, statistics.median(timed) / 1000.0
+
+
 def main() -> int:
     data = inputs(STEPS)
     general, fast = bank_us(data)
@@ -101,6 +130,10 @@ def main() -> int:
     for name, (best, overall) in results.items():
         print(f"{name:8s} step+allocation: median {best:6.1f} us (lowest of {BLOCKS} block medians), "
               f"{overall:6.1f} us over all steps")
+    fdi_best, fdi_all = fdi_us(data)
+    print(f"FDI (effectiveness estimator + fault manager): median {fdi_best:6.1f} us (lowest of {BLOCKS} "
+          f"block medians), {fdi_all:6.1f} us over all steps; budget 30 us")
+    print(f"fdi_step_us={fdi_best:.1f}")
     print(f"at2fbc_step_us={results['at2fbc'][0]:.1f}")
     return 0 if all(math.isfinite(v) for r in results.values() for v in r) else 1
 

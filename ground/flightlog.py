@@ -8,7 +8,8 @@ and the figures need, with frame and unit in every name:
   see finish() for why not HOME_POSITION), Euler ZYX from q_WB (mqshared/rotations.py);
 - reference: POSITION_TARGET_LOCAL_NED (the navigator's setpoint) and its yaw;
 - estimate: LOCAL_POSITION_NED; rotors: SERVO_OUTPUT_RAW 1000-2000 us -> W/W_max;
-  virtual controls: NAMED_VALUE_FLOAT "U1".."U4" (N, N m);
+  virtual controls: NAMED_VALUE_FLOAT "U1".."U4" (N, N m); the rotor-effectiveness
+  estimate: NAMED_VALUE_FLOAT "MOT1_EFF".."MOT6_EFF" (k_i = 1 - beta_i, issue 10);
 - modes from the autopilot's HEARTBEAT, the sim's SIM_MOTn_LOSS PARAM_VALUEs,
   fault COMMAND_ACKs and STATUSTEXTs as timed events.
 
@@ -41,6 +42,7 @@ from mqshared.param_protocol import decode_param_id
 from mqshared.rotations import euler_from_quat
 
 _LOSS_PARAM = re.compile(r"^SIM_MOT([1-6])_LOSS$")
+_EFF_NAME = re.compile(r"^MOT([1-6])_EFF$")
 _STARTERS = {mavlink.MAV_CMD_MISSION_START, mavlink.MAV_CMD_DO_SET_MODE,
              mavlink.MAV_CMD_COMPONENT_ARM_DISARM, mavlink.MAV_CMD_DO_SET_STANDARD_MODE}
 
@@ -65,6 +67,8 @@ class FlightLog:
     rotor_norm: np.ndarray = field(default_factory=lambda: _empty(6))
     u_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     u: np.ndarray = field(default_factory=lambda: _empty(4))   # U1 N, U2..U4 N m; NaN = not sent
+    eff_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    eff: np.ndarray = field(default_factory=lambda: _empty(6))  # estimated k_1..k_6; NaN = not sent
     home: GeoOrigin | None = None
     lost_frames: int = 0             # the vehicle's frames missing from the recording (sequence gaps)
     mission_start_s: float | None = None
@@ -94,6 +98,7 @@ class _Extractor:
         self.est_t, self.est = [], []
         self.rotor_t, self.rotor = [], []
         self.u_rows: dict[float, list] = {}
+        self.eff_rows: dict[float, list] = {}
         self.homes: list[GeoOrigin] = []
         self.log = FlightLog()
         self._prev_hb_s: float | None = None
@@ -165,6 +170,10 @@ class _Extractor:
             t = msg.time_boot_ms * 1e-3
             self._tick(t)
             self.u_rows.setdefault(t, [math.nan] * 4)[int(name[1]) - 1] = msg.value
+        elif (m := _EFF_NAME.match(name)) is not None:
+            t = msg.time_boot_ms * 1e-3
+            self._tick(t)
+            self.eff_rows.setdefault(t, [math.nan] * 6)[int(m.group(1)) - 1] = msg.value
 
     def _on_home_position(self, msg, src) -> None:
         self.homes.append(GeoOrigin(msg.latitude * 1e-7, msg.longitude * 1e-7, msg.altitude * 1e-3))
@@ -234,13 +243,14 @@ class _Extractor:
         log.est_t_s, log.est_p_W_m = _sorted(self.est_t, self.est, 3)
         log.rotor_t_s, log.rotor_norm = _sorted(self.rotor_t, self.rotor, 6)
         log.u_t_s, log.u = _sorted(list(self.u_rows), list(self.u_rows.values()), 4)
+        log.eff_t_s, log.eff = _sorted(list(self.eff_rows), list(self.eff_rows.values()), 6)
         return log
 
 
 # What mq-scenario's report reads when it draws no figures (its window starts at the
 # vehicle's own "mission started at t" text): a tlog reader need not build the other
-# messages (ground/tlog.py, ``decode``). The FlightLog of such a read has no estimate,
-# rotor or U series, and its untimed events (texts, modes, ACKs, items reached) are
+# messages (ground/tlog.py, ``decode``). The FlightLog of such a read has no estimate
+# or rotor series (NAMED_VALUE_FLOAT is read: the report's fdi block needs MOTn_EFF), and its untimed events (texts, modes, ACKs, items reached) are
 # stamped on the truth and reference clock alone, up to one 50 Hz telemetry period
 # earlier than in a full read (so mission_start_s may be too). Its truth, reference,
 # lost frames and notes are the full read's.
@@ -248,7 +258,7 @@ REPORT_MESSAGES = frozenset({
     mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION, mavlink.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED,
     mavlink.MAVLINK_MSG_ID_HEARTBEAT, mavlink.MAVLINK_MSG_ID_COMMAND_ACK, mavlink.MAVLINK_MSG_ID_PARAM_VALUE,
     mavlink.MAVLINK_MSG_ID_STATUSTEXT, mavlink.MAVLINK_MSG_ID_MISSION_ITEM_REACHED,
-    mavlink.MAVLINK_MSG_ID_HOME_POSITION,
+    mavlink.MAVLINK_MSG_ID_HOME_POSITION, mavlink.MAVLINK_MSG_ID_NAMED_VALUE_FLOAT,
 })
 
 

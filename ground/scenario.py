@@ -71,6 +71,11 @@ class Expectations:
     max_error: AxisValues = AxisValues()
     iae_min: AxisValues = AxisValues()
     max_error_min: AxisValues = AxisValues()
+    # rotor-fault detection (report.json "fdi"; ground/fdi_report.py): every faulted rotor
+    # decided within this delay, its final estimate within this error of the true beta,
+    # and no false alarm; null = not judged
+    fdi_max_delay_s: float | None = field(default=None, metadata={"min": 0.0})
+    fdi_max_error: float | None = field(default=None, metadata={"min": 0.0, "max": 1.0})
 
 
 @dataclass(frozen=True)
@@ -92,6 +97,7 @@ class Scenario:
     run_s: float | None = field(default=None, metadata={"min": 0.1})   # flight length; default duration + 10 s
     controller: str = "at2fbc"
     estimator: Literal["ekf", "truth"] = "ekf"
+    ftc: bool = False                   # active fault tolerance (mq-autopilot --ftc; autopilot/fault_manager.py)
     model: Literal["rigid", "paper"] = "rigid"
     noise: bool = True
     seed: int = field(default=1, metadata={"min": 0})

@@ -32,6 +32,7 @@ from pathlib import Path
 
 from ground.connection import Connection
 from ground.errors import GroundError
+from ground.fdi_report import fdi_block, judge_fdi
 from ground.flightlog import REPORT_MESSAGES, extract
 from ground.mission import upload
 from ground.report import iae_from_log
@@ -124,7 +125,8 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     tlog = TlogWriter(tlog_path)
     ap = _Child("autopilot", [py, "-m", "autopilot", "--hil", f"{LOOPBACK}:{hil}", "--gcs", f"{LOOPBACK}:{gcs}",
                               "--gcs-listen", f"{LOOPBACK}:{listen}", "--controller", controller,
-                              "--estimator", estimator, "--autostart-at", repr(scn.start_at_s)], out)
+                              "--estimator", estimator, "--autostart-at", repr(scn.start_at_s),
+                              *(["--ftc"] if scn.ftc else [])], out)
     sim = None
     conn = None
     try:
@@ -219,6 +221,8 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     completed = len(items) > 0 and (len(items) - 1) in reached
     crashed = bool(summary["crashed"])
     checks = judge(scn.expectations, result["iae"], result["max_abs_error"], crashed, completed)
+    fdi = fdi_block(log, t0)
+    checks += judge_fdi(fdi, scn.expectations.fdi_max_delay_s, scn.expectations.fdi_max_error)
     report = {
         "scenario": scn.name, "description": scn.description, "source": scn.source,
         "controller": controller, "estimator": estimator, "model": scn.model, "seed": seed,
@@ -233,6 +237,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         "plant_changes": [{"t_s": c.t_s, "mass_scale": c.mass_scale, "inertia_scale": c.inertia_scale}
                           for c in scn.plant_changes],
         "wind": None if scn.wind is None else dataclasses.asdict(scn.wind),
+        "ftc": scn.ftc, "fdi": fdi,
         "recording_lost_frames": log.lost_frames,
         "notes": result["notes"], "expectations": checks,
         "passed": all(c["passed"] for c in checks),
@@ -242,6 +247,9 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         faults = [(t0 + f.t_s, f.motor, f.loss) for f in scn.faults]
         report["figures"] = [str(p) for p in plot_logs([log], [str(out / "flight.tlog")], out, [controller],
                                                        faults)]
+        if len(log.eff_t_s):
+            from ground.fdi_plot import plot_effectiveness
+            report["figures"].append(str(plot_effectiveness(log, t0, out)))
     report["wall_s"] = round(time.monotonic() - wall0, 3)
     (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
     return report

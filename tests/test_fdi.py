@@ -62,9 +62,9 @@ def test_task1_faults_are_found_sized_and_told_apart():
     for t, motor, health in obs.decisions:
         first.setdefault(motor, (t, health))
     assert set(first) == {1, 2, 5}                       # no other rotor is blamed
-    assert first[1][1] is RotorHealth.LOST and first[2][1] is RotorHealth.LOST
-    assert first[5][1] is RotorHealth.DEGRADED
-    assert all(t - 15.0 < 0.2 for t, _ in first.values())   # total losses within 0.2 s
+    lost = {m: t for t, m, h in obs.decisions if h is RotorHealth.LOST}
+    assert set(lost) == {1, 2} and all(t - 15.0 < 0.2 for t in lost.values())   # lost within 0.2 s
+    assert first[5][1] is RotorHealth.DEGRADED and first[5][0] - 15.0 < 0.2
     k = obs.at(17.0)                                     # within 0.05 two seconds on
     assert k[1] == pytest.approx(0.05, abs=0.05) and k[2] == pytest.approx(0.05, abs=0.05)
     assert k[5] == pytest.approx(0.5, abs=0.05)

@@ -14,8 +14,8 @@ Model (nominal airframe, FRD, one control period h, command c_i held over it):
   h_rot = JH sum_i s_i W_i (s_i = -YAW_SIGN_i), U rows as Eq. (3) with k_i on
   each rotor: roll only from rotors 1, 3, pitch only from 2, 4;
 - translational, along z_B: -m f_z = c sum_i Kt_i k_i W_i^2 (c = nominal over
-  true mass: one factor for every rotor). Roll and pitch carry the same factor
-  (nominal over true inertia): a payload changes mass and inertia together, and a
+  true mass: one factor for every rotor). The rotational rows carry the same factor
+  (nominal over true inertia, on the rotors' and the other torques alike): a payload changes mass and inertia together, and a
   separate inertia factor would be indistinguishable from a loss common to rotors
   1 and 3 (or 2 and 4) in level flight.
 Incremental form: over a window of M periods the measured angular
@@ -266,22 +266,22 @@ class EffectivenessEstimator:
             return False
         ix, iy, iz = self._inertia
         w0 = self._omega0
-        y = (ix * (omega[0] - w0[0]) / (n * h) - self._known[0] * inv_n,
-             iy * (omega[1] - w0[1]) / (n * h) - self._known[1] * inv_n,
-             iz * (omega[2] - w0[2]) / (n * h) - self._known[2] * inv_n)
-        g = self._fc.x[2]
-        z1 = self._torque_row(self._f13, y[0], g * self._roll[0] * xb[0], g * self._roll[2] * xb[2], self._r_roll)
-        z2 = self._torque_row(self._f24, y[1], g * self._pitch[1] * xb[1], g * self._pitch[3] * xb[3],
-                              self._r_pitch)
-        # yaw and thrust: rotors 5, 6 and the mass factor; the peripherals' parts as estimated
+        # I_nom omega' = c (U(k) + known): the factor c (nominal / true inertia) scales the
+        # non-rotor torques (gyroscopic, drag) as well as the rotors'.
+        c0 = self._fc.x[2]
+        y = (ix * (omega[0] - w0[0]) / (n * h) - c0 * self._known[0] * inv_n,
+             iy * (omega[1] - w0[1]) / (n * h) - c0 * self._known[1] * inv_n,
+             iz * (omega[2] - w0[2]) / (n * h) - c0 * self._known[2] * inv_n)
+        # Yaw and thrust first (rotors 5, 6 and the mass factor; the peripherals' parts as
+        # estimated): a mass change found there also explains the torque rows' surprise.
         k1, k3 = self._f13.x
         k2, k4 = self._f24.x
         kp = (k1, k2, k3, k4)
         f = self._fc
         jump, jv = cfg.jump_sigma, cfg.jump_var
         f.predict((cfg.q_k, cfg.q_k, cfg.q_c), cfg.var_max)
-        yaw_p = sum(self._yaw[i] * kp[i] * xb[i] for i in range(4))
-        hy = (self._yaw[4] * xb[4], self._yaw[5] * xb[5], 0.0)
+        yaw_p = c0 * sum(self._yaw[i] * kp[i] * xb[i] for i in range(4))
+        hy = (c0 * self._yaw[4] * xb[4], c0 * self._yaw[5] * xb[5], 0.0)
         z = f.update("yaw", hy, y[2] - yaw_p - hy[0] * f.x[0] - hy[1] * f.x[1], self._r_yaw, jump, jv, (0, 1))
         k5, k6, c = f.x
         t_p = sum(self._kt[i] * kp[i] * xn[i] for i in range(4))
@@ -290,9 +290,8 @@ class EffectivenessEstimator:
         measured = -self._mass * self._fz * inv_n
         # A coaxial rotor cannot lose thrust without a yaw torque (their reaction torques are
         # 40 times the peripherals'): a thrust jump with a yaw jump is theirs, without one
-        # it is the mass factor's.
-        # The mass factor's jump waits one window: a window that straddles a coaxial fault
-        # may show its thrust before its yaw.
+        # it is the mass factor's. The mass factor's jump waits one window: a window that
+        # straddles a coaxial fault may show its thrust before its yaw.
         yaw_jump = abs(z) > jump
         residual = measured - c * (t_p + t56)
         s_thrust = math.sqrt(sum(ht[i] * sum(f.P[i][j] * ht[j] for j in range(3)) for i in range(3))
@@ -306,15 +305,21 @@ class EffectivenessEstimator:
             jumpable = ()
         self._mass_jump_pending = thrust_jump and not yaw_jump
         f.update("thrust", ht, residual, self._r_thrust, jump, jv, jumpable, both_ways=(2,))
+        # Roll and pitch, scaled by the factor.
+        g = c0
+        jr = jump
+        z1 = self._torque_row(self._f13, y[0], g * self._roll[0] * xb[0], g * self._roll[2] * xb[2],
+                              self._r_roll, jr)
+        z2 = self._torque_row(self._f24, y[1], g * self._pitch[1] * xb[1], g * self._pitch[3] * xb[3],
+                              self._r_pitch, jr)
         self._surprise = max(abs(z1), abs(z2), abs(z))
         return True
 
-    def _torque_row(self, f: "_Filter", y: float, ha: float, hb: float, r: float) -> float:
+    def _torque_row(self, f: "_Filter", y: float, ha: float, hb: float, r: float, jump_sigma: float) -> float:
         """Roll or pitch: y = ha k_a + hb k_b (ha, hb already carry the scale factor)."""
         cfg = self.config
         f.predict((cfg.q_k, cfg.q_k), cfg.var_max)
-        return f.update("torque", (ha, hb), y - ha * f.x[0] - hb * f.x[1], r, cfg.jump_sigma, cfg.jump_var,
-                        (0, 1))
+        return f.update("torque", (ha, hb), y - ha * f.x[0] - hb * f.x[1], r, jump_sigma, cfg.jump_var, (0, 1))
 
     def _estimate(self, time_usec: int, updated: bool) -> EffectivenessEstimate:
         (k1, k3), (k2, k4), (k5, k6, c) = self._f13.x, self._f24.x, self._fc.x
