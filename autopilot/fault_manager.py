@@ -144,8 +144,8 @@ class FaultManager:
             # fly and land; measured, bench/ftc_campaign.py infeasible), for the descent.
             lost = [i for i, h in enumerate(health[:4]) if h is RotorHealth.LOST]
             self._off = set(lost) | {_OPPOSITE[i] for i in lost}
-            texts.append((Severity.CRITICAL, f"FTC: hover infeasible with the estimated effectiveness "
-                          f"({verdict.reason}): " + ("landing" if self.active else "monitor only, not acting")))
+            texts.append((Severity.CRITICAL, ("FTC: landing: " if self.active else "FTC: monitor only: ")
+                          + f"hover infeasible with the estimated effectiveness ({verdict.reason})"))
             return True
         if self.state in (FtcState.NOMINAL, FtcState.SUSPECT):
             self.state = FtcState.FAULT

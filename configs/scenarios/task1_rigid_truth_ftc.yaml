@@ -1,0 +1,24 @@
+# Task 1 with ACTIVE fault tolerance (issue 10; mq-autopilot --ftc): fast gains while healthy, the
+# fault-tolerant gains from the first FDI decision, effectiveness-aware allocation of degraded rotors.
+name: task1_rigid_truth_ftc
+description: "Task 1 with active FTC: beta1 = beta2 = 0.95 and beta5 = 0.5 at 15 s; rigid plant, truth estimator"
+mission: ../missions/task1_rectangle.yaml
+duration_s: 30.0
+run_s: 40.0
+controller: at2fbc
+estimator: truth
+ftc: true
+model: rigid
+noise: false
+seed: 1
+initial_yaw_rad: 0.0
+faults:
+  - {t_s: 15.0, motor: 1, loss: 0.95}
+  - {t_s: 15.0, motor: 2, loss: 0.95}
+  - {t_s: 15.0, motor: 5, loss: 0.5}
+expectations:   # measured in process 2026-12-20 (bench/ftc_campaign.py task1): x 6.45, y 3.26, z 0.12, psi 0.13
+  no_crash: true
+  mission_completed: true
+  iae_max: {x: 8.0, y: 4.5, z: 0.3, psi: 0.3}
+  fdi_max_delay_s: 0.2
+  fdi_max_error: 0.05

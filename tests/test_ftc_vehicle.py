@@ -1,0 +1,116 @@
+"""Active FTC through the vehicle (autopilot/vehicle.py + fault_manager.py), sim and vehicle in one
+process exchanging the HIL datagrams (as bench/task1_seeds.py): what a user sees over MAVLink."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from autopilot.settings import load_gains, load_settings
+from autopilot.topics import FlightMode
+from autopilot.vehicle import Vehicle
+from ground.missions_format import load_mission
+from ground.statustext import TextAssembler
+from mqshared.airframe import load_airframe
+from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.resources import config_path
+from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
+from sim.config import load_sim_config
+from sim.faults import FaultEvent, FaultSchedule
+from sim.link.codec import Encoder, split_actuator_controls
+
+START_S = 3.0
+
+
+def _wire(items):
+    f32 = np.float32
+    return tuple(dataclasses.replace(it, param1=float(f32(it.param1)), param2=float(f32(it.param2)),
+                                     param3=float(f32(it.param3)), param4=float(f32(it.param4)),
+                                     z=float(f32(it.z))) for it in items)
+
+
+def fly(faults, t_end_s, ftc=True):
+    """(vehicle, [(t_s, msg)] sent to the ground, gain sets seen) of a Task 1 flight on truth, no noise."""
+    schedule = FaultSchedule(tuple(FaultEvent(START_S + t, m, b) for t, m, b in faults))
+    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
+                           schedule, 1, False)
+    vehicle = Vehicle(load_settings("at2fbc", "truth", autostart_at_s=START_S, ftc=ftc))
+    assert vehicle.commander.set_mission(_wire(load_mission(config_path("missions", "task1_rectangle.yaml")))).ok
+    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
+    parser = mavlink.MAVLink(None)
+    parser.robust_parsing = True
+    sent, gains = [], []
+    while sim.time_usec * 1e-6 <= t_end_s:
+        truth, reading, gps = sim.sense()
+        parts = [enc.hil_sensor(reading)] + ([enc.hil_gps(gps)] if gps is not None else [])
+        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
+        box = vehicle.on_hil_datagram(b"".join(parts), 0.0)
+        t = sim.time_usec * 1e-6
+        for frame in box.gcs:
+            for msg in parser.parse_buffer(frame) or []:
+                sent.append((t, msg))
+        gains.append((t, vehicle.controller.gains))
+        _, _, controls, mode = split_actuator_controls(box.hil[0])[0][0]
+        sim.advance(sim.command_from_controls(controls[:6], bool(mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
+    return vehicle, sent, gains
+
+
+@pytest.fixture(scope="module")
+def coax_lost():
+    return fly(((6.0, 6, 1.0),), START_S + 7.2)
+
+
+def _texts(sent):
+    """Whole texts (long ones come in 50-character chunks, reassembled as a ground station does)."""
+    asm, out = TextAssembler(), []
+    for t, m in sent:
+        if m.get_type() == "STATUSTEXT" and (text := asm.feed(m)) is not None:
+            out.append((t, m.severity, text))
+    return out
+
+
+def test_a_lost_coaxial_rotor_is_said_and_the_vehicle_lands(coax_lost):
+    vehicle, sent, _ = coax_lost
+    texts = _texts(sent)
+    fault_t = START_S + 6.0
+    lost = [(t, sev, text) for t, sev, text in texts if text.startswith("Motor 6 lost: effectiveness ")]
+    assert lost and lost[0][1] == mavlink.MAV_SEVERITY_CRITICAL and lost[0][0] - fault_t < 0.2
+    assert float(lost[0][2].split()[-1]) < 0.25
+    infeasible = [(t, sev, text) for t, sev, text in texts if "hover infeasible" in text]
+    assert infeasible and infeasible[0][1] == mavlink.MAV_SEVERITY_CRITICAL and infeasible[0][2].startswith("FTC: landing: ")
+    assert infeasible[0][0] - fault_t < 0.5                     # says so within 0.5 s
+    assert vehicle.commander.mode is FlightMode.LAND
+    assert not [text for _, _, text in texts if text.startswith(("Motor 1", "Motor 2", "Motor 3", "Motor 4"))]
+
+
+def test_effectiveness_is_streamed_at_10_hz_and_the_motor_health_bit_follows(coax_lost):
+    _, sent, _ = coax_lost
+    fault_t = START_S + 6.0
+    eff6 = [(t, m.value) for t, m in sent if m.get_type() == "NAMED_VALUE_FLOAT" and m.name == "MOT6_EFF"]
+    names = {m.name for _, m in sent if m.get_type() == "NAMED_VALUE_FLOAT" and m.name.endswith("_EFF")}
+    assert names == {f"MOT{i}_EFF" for i in range(1, 7)}
+    in_air = [t for t, _ in eff6 if START_S + 2.0 <= t < START_S + 3.0]
+    assert len(in_air) >= 10                                     # >= 10 Hz
+    assert all(0.0 <= v <= 1.0 for _, v in eff6)
+    assert [v for t, v in eff6 if t < fault_t][-1] > 0.9 and eff6[-1][1] < 0.25
+    bit = mavlink.MAV_SYS_STATUS_SENSOR_MOTOR_OUTPUTS
+    health = [(t, bool(m.onboard_control_sensors_health & bit)) for t, m in sent if m.get_type() == "SYS_STATUS"]
+    assert all(ok for t, ok in health if START_S < t < fault_t)
+    assert not health[-1][1]
+
+
+def test_gains_are_fast_until_the_fault_and_fault_tolerant_from_it(coax_lost):
+    _, sent, gains = coax_lost
+    fast, tolerant = load_gains("at2fbc", config_path("controllers", "at2fbc_fast.yaml")), load_gains("at2fbc")
+    fault_t = START_S + 6.0
+    assert all(g == fast for t, g in gains if START_S < t < fault_t)
+    switched = next(t for t, g in gains if g == tolerant)
+    assert 0.0 < switched - fault_t < 0.04                       # within 40 ms of the fault
+
+
+def test_without_ftc_the_vehicle_only_reports():
+    vehicle, sent, gains = fly(((6.0, 6, 1.0),), START_S + 6.6, ftc=False)
+    texts = _texts(sent)
+    assert any(text.startswith("Motor 6 lost") for _, _, text in texts)
+    assert any("monitor only" in text for _, _, text in texts)
+    assert vehicle.commander.mode is FlightMode.MISSION
+    assert all(g == load_gains("at2fbc") for _, g in gains)
