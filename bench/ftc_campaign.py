@@ -154,6 +154,9 @@ def suites():
     s["task1"] = [Job(f"task1 truth", ftc=f, faults=TASK1) for f in (False, True)] + \
         [Job(f"task1 ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n, faults=TASK1)
          for f in (False, True) for n in (1, 2, 3)]
+    s["healthy_ekf"] = [Job(f"healthy ekf seed {n}", estimator="ekf", noise=True, seed=n) for n in range(1, 31)]
+    s["task1_ekf"] = [Job(f"task1 ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n, faults=TASK1)
+                      for f in (True, False) for n in range(1, 31)]
     s["task3"] = [Job("task3 truth", ftc=f, plant_changes=TASK3) for f in (False, True)]
     s["wind"] = [Job("healthy wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items())) for f in (False, True)] + \
         [Job("task1 wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items()), faults=TASK1) for f in (False, True)]

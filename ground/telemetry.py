@@ -25,6 +25,7 @@ from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SIM_COMPONENT, SYSTEM_ID, 
 from mqshared.param_protocol import decode_param_id
 
 _LOSS = re.compile(r"^SIM_MOT([1-6])_LOSS$")
+_EFF = re.compile(r"^MOT([1-6])_EFF$")
 _LANDED = {
     mavlink.MAV_LANDED_STATE_ON_GROUND: "on ground", mavlink.MAV_LANDED_STATE_IN_AIR: "in air",
     mavlink.MAV_LANDED_STATE_TAKEOFF: "taking off", mavlink.MAV_LANDED_STATE_LANDING: "landing",
@@ -36,6 +37,7 @@ class Tracker:
         self.msgs: dict[str, object] = {}          # latest per type from the vehicle
         self.truth = None                          # latest HIL_STATE_QUATERNION from the sim
         self.losses: dict[int, float] = {}
+        self.eff: dict[int, float] = {}            # the vehicle's MOTn_EFF estimates (k = 1 - beta)
         self.reached: list[int] = []
         self.texts: list[str] = []
         self.armed_seen = False
@@ -64,6 +66,8 @@ class Tracker:
             self.armed_seen = True
         elif kind == "MISSION_ITEM_REACHED":
             self.reached.append(msg.seq)
+        elif kind == "NAMED_VALUE_FLOAT" and (m := _EFF.match(decode_param_id(msg.name))):
+            self.eff[int(m.group(1))] = float(msg.value)
         elif kind == "COMMAND_ACK" and msg.result == mavlink.MAV_RESULT_ACCEPTED:
             self.accepted_at_s[msg.command] = self.sim_time_s
         elif kind == "STATUSTEXT" and (text := self._assembler.feed(msg)) is not None:
@@ -144,6 +148,11 @@ class Tracker:
             has_mission = prog[1] not in (0, 0xFFFF)
             lines.append(f"mission item {prog[0] + 1} of {prog[1]}" if has_mission else "no mission loaded")
         lines.append("faults " + self.faults_text())
+        if self.eff:
+            # the vehicle's estimate beside the truth only the ground station may read
+            est = " ".join(f"{self.eff.get(m, float('nan')):.2f}" for m in range(1, 7))
+            true = " ".join(f"{1.0 - self.losses[m]:.2f}" if m in self.losses else "  - " for m in range(1, 7))
+            lines.append(f"rotor effectiveness 1..6: estimated {est}   true (1 - SIM_MOTn_LOSS) {true}")
         return lines
 
     def faults_text(self) -> str:

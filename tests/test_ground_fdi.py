@@ -52,3 +52,22 @@ def test_effectiveness_figure_is_drawn(tmp_path):
     from ground.fdi_plot import plot_effectiveness
     path = plot_effectiveness(_log(), 3.0, tmp_path)
     assert path.name == "effectiveness.png" and path.stat().st_size > 10_000
+
+
+def test_gcs_status_shows_the_estimate_beside_the_true_faults():
+    from ground.telemetry import Tracker
+    from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SIM_COMPONENT, SYSTEM_ID, mavlink
+    ap = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    sim = mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT)
+    parser = mavlink.MAVLink(None)
+    tracker = Tracker()
+    frames = [mavlink.MAVLink_named_value_float_message(1000, f"MOT{i}_EFF".encode(), 0.05 if i == 1 else 1.0)
+              .pack(ap) for i in range(1, 7)]
+    frames += [mavlink.MAVLink_param_value_message(f"SIM_MOT{i}_LOSS".encode(), 0.95 if i == 1 else 0.0,
+                                                   mavlink.MAV_PARAM_TYPE_REAL32, 22, i).pack(sim)
+               for i in range(1, 7)]
+    for f in frames:
+        tracker.feed(parser.parse_char(f))
+    line = tracker.status_lines()[-1]
+    assert line.startswith("rotor effectiveness 1..6: estimated 0.05 1.00")
+    assert "true (1 - SIM_MOTn_LOSS) 0.05 1.00" in line
