@@ -148,15 +148,15 @@ def _row(r: dict) -> str:
             f"false {fa}  {det}")
 
 
-def suites():
+def suites(seeds: int = 30):
     s = {}
     s["healthy"] = [Job(f"healthy truth ftc={f}", ftc=f) for f in (False, True)]
     s["task1"] = [Job(f"task1 truth", ftc=f, faults=TASK1) for f in (False, True)] + \
         [Job(f"task1 ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n, faults=TASK1)
          for f in (False, True) for n in (1, 2, 3)]
-    s["healthy_ekf"] = [Job(f"healthy ekf seed {n}", estimator="ekf", noise=True, seed=n) for n in range(1, 31)]
+    s["healthy_ekf"] = [Job(f"healthy ekf seed {n}", estimator="ekf", noise=True, seed=n) for n in range(1, seeds + 1)]
     s["task1_ekf"] = [Job(f"task1 ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n, faults=TASK1)
-                      for f in (True, False) for n in range(1, 31)]
+                      for f in (True, False) for n in range(1, seeds + 1)]
     s["task3"] = [Job("task3 truth", ftc=f, plant_changes=TASK3) for f in (False, True)]
     s["wind"] = [Job("healthy wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items())) for f in (False, True)] + \
         [Job("task1 wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items()), faults=TASK1) for f in (False, True)]
@@ -176,8 +176,9 @@ def main(argv=None) -> int:
     ap.add_argument("suite", choices=sorted(suites()))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--texts", action="store_true", help="print the FDI/FTC texts of each flight")
+    ap.add_argument("--seeds", type=int, default=30, help="noise seeds of healthy_ekf and task1_ekf (1..N)")
     args = ap.parse_args(argv)
-    jobs = suites()[args.suite]
+    jobs = suites(args.seeds)[args.suite]
     with ProcessPoolExecutor(max(1, args.jobs)) as pool:
         results = list(pool.map(fly, jobs))
     print(f"suite {args.suite}: Task 1 path, IAE over 30 s from the mission start: " + " ".join(AXES))

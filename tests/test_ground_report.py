@@ -121,7 +121,7 @@ def test_a_report_only_read_builds_what_the_report_needs_and_keeps_its_numbers(t
     ap = mavlink.MAVLink(None, 1, 1)
     w = TlogWriter(tmp_path / "gap.tlog")
     for i in range(6):
-        data = bytearray(mavlink.MAVLink_named_value_float_message(i, b"U1", 0.0).pack(ap))
+        data = bytearray(mavlink.MAVLink_attitude_message(i, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0).pack(ap))
         ap.seq = (ap.seq + 1) % 256
         if i == 5:
             data[-3] ^= 0x55                         # corrupt: skipped, as a full read skips it
