@@ -304,7 +304,7 @@ def test_frames_to_the_ground_are_pymavlinks_bytes():
     assert {"NAMED_VALUE_FLOAT", "ATTITUDE", "GLOBAL_POSITION_INT", "SERVO_OUTPUT_RAW", "ATTITUDE_TARGET",
             "HEARTBEAT", "STATUSTEXT", "COMMAND_ACK"} <= kinds
     # U1..U4 every 20 ms of sim time: the controller's wrench, U1 about the weight in the climb
-    u = bench.sent("NAMED_VALUE_FLOAT")
+    u = [m for m in bench.sent("NAMED_VALUE_FLOAT") if m.name in ("U1", "U2", "U3", "U4")]   # not MOTn_EFF
     assert [m.name for m in u[:4]] == ["U1", "U2", "U3", "U4"] and len(u) % 4 == 0
     assert {m.time_boot_ms for m in u[4:8]} == {u[0].time_boot_ms + 20}
     weight_n = bench.vehicle.airframe.mass_kg * bench.vehicle.airframe.gravity_m_s2
