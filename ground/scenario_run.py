@@ -23,6 +23,7 @@ scenario and seed give the same flight sample for sample.
 """
 from __future__ import annotations
 
+import dataclasses
 import json
 import re
 import subprocess
@@ -33,10 +34,11 @@ from pathlib import Path
 
 from ground.connection import Connection
 from ground.errors import GroundError
+from ground.fdi_report import fdi_block, judge_fdi
 from ground.flightlog import REPORT_MESSAGES, extract
 from ground.mission import upload
 from ground.report import iae_from_log
-from ground.scenario import Scenario, judge, sim_schedule_yaml
+from ground.scenario import Scenario, judge, sim_schedule_yaml, sim_wind_args
 from ground.tlog import TlogWriter, read_tlog
 from mqshared.mavlink_ids import LOOPBACK
 
@@ -129,7 +131,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
                 "--model", scn.model, "--fault-model", scn.fault_model, "--faults", str(faults_path),
                 "--init-yaw", repr(scn.initial_yaw_rad),
                 "--duration", repr(scn.start_at_s + scn.flight_s), "--summary", str(summary_path),
-                "--start-on-stdin"]
+                "--start-on-stdin", *sim_wind_args(scn)]
     ap = sim = conn = None
     try:
         # Every port is bound by its owner on port 0 and learnt, never picked and hoped free,
@@ -142,6 +144,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
                         repr(scn.start_at_s)]
         vehicle_args += ["--gains", scn.gains] if scn.gains else []
         vehicle_args += ["--airframe", scn.nominal_airframe] if scn.nominal_airframe else []
+        vehicle_args += ["--ftc"] if scn.ftc else []
         if opts.transport == "inprocess":
             # One program hosts both; it holds the flight until the start line, serving the upload.
             ap = sim = _Child("harness", [py, "-m", "mqharness.run", *vehicle_args, "--sim", *sim_args], out,
@@ -258,6 +261,8 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     completed = len(items) > 0 and (len(items) - 1) in reached
     crashed = bool(summary["crashed"])
     checks = judge(scn.expectations, result["iae"], result["max_abs_error"], crashed, completed)
+    fdi = fdi_block(log, t0)
+    checks += judge_fdi(fdi, scn.expectations.fdi_max_delay_s, scn.expectations.fdi_max_error)
     report = {
         "scenario": scn.name, "description": scn.description, "source": scn.source,
         "controller": controller, "gains": scn.gains, "estimator": estimator, "model": scn.model,
@@ -273,6 +278,8 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         "faults": [{"t_s": f.t_s, "motor": f.motor, "loss": f.loss} for f in scn.faults],
         "plant_changes": [{"t_s": c.t_s, "mass_scale": c.mass_scale, "inertia_scale": c.inertia_scale}
                           for c in scn.plant_changes],
+        "wind": None if scn.wind is None else dataclasses.asdict(scn.wind),
+        "ftc": scn.ftc, "fdi": fdi,
         "recording_lost_frames": log.lost_frames,
         "notes": result["notes"], "expectations": checks,
         "passed": all(c["passed"] for c in checks),
@@ -282,6 +289,9 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         faults = [(t0 + f.t_s, f.motor, f.loss) for f in scn.faults]
         report["figures"] = [str(p) for p in plot_logs([log], [str(out / "flight.tlog")], out, [controller],
                                                        faults)]
+        if len(log.eff_t_s):
+            from ground.fdi_plot import plot_effectiveness
+            report["figures"].append(str(plot_effectiveness(log, t0, out)))
     report["wall_s"] = round(time.monotonic() - wall0, 3)
     (out / "report.json").write_text(json.dumps(report, indent=2) + "\n")
     return report

@@ -37,3 +37,12 @@ def motor_loss_time_param(motor: int) -> str:
 
 # Matches motor_loss_param names; group 1 is the motor number.
 MOTOR_LOSS_PARAM = re.compile(r"^SIM_MOT([1-6])_LOSS$")
+
+
+def motor_eff_name(motor: int) -> str:
+    """The vehicle's NAMED_VALUE_FLOAT carrying its estimate k_i = 1 - beta_i of ``motor``."""
+    return f"MOT{motor}_EFF"
+
+
+# Matches motor_eff_name names; group 1 is the motor number.
+MOTOR_EFF_NAME = re.compile(r"^MOT([1-6])_EFF$")

@@ -19,12 +19,12 @@ Must not: do I/O, read clocks or import pymavlink directly (the dialect comes fr
 from __future__ import annotations
 
 import math
-import re
 
 from ground import modes
 from ground.statustext import TextAssembler
 from mqshared.geo import GeoOrigin
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.names import MOTOR_EFF_NAME, MOTOR_LOSS_PARAM
 from mqshared.param_protocol import decode_param_id
 from mqshared.rotations import euler_from_quat
 
@@ -32,8 +32,8 @@ FRAME_VERSION = 1
 MOTORS = range(1, 7)
 RESTART_S = 1.0                   # sim time going back by more than this starts a new flight
 TEXT_KEEP = 200                   # STATUSTEXTs kept for a page that (re)connects
-_LOSS = re.compile(r"^SIM_MOT([1-6])_LOSS$")
-_EFF = re.compile(r"^MOT([1-6])_EFF$")
+_LOSS = MOTOR_LOSS_PARAM
+_EFF = MOTOR_EFF_NAME
 _SEVERITY = {e: entry.name.removeprefix("MAV_SEVERITY_").lower()
              for e, entry in mavlink.enums["MAV_SEVERITY"].items() if entry.name.startswith("MAV_SEVERITY_")}
 _LOCAL_FRAMES = {mavlink.MAV_FRAME_LOCAL_NED}
