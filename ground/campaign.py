@@ -26,12 +26,13 @@ import numpy as np
 
 from ground.scenario import AxisValues, Expectations, FaultEvent, PlantChange, Scenario, judge, load_scenario
 from mqshared.metrics import wilson_interval
+from mqshared.resources import controller_variants
 from mqshared.names import AXES, CONTROLLERS, HORIZONTAL_AXES
 from mqshared.strict_yaml import ConfigError, load_file
 
 # PX4's failure tests' verdict: no crash, the mission completed, max horizontal error < 5 m.
 DEFAULT_SUCCESS = Expectations(no_crash=True, mission_completed=True, max_error=AxisValues(x=5.0, y=5.0))
-Controller = Literal[CONTROLLERS]
+Controller = str      # a controller or a bundled variant (mqshared/resources.py controller_variants)
 
 
 @dataclass(frozen=True)
@@ -124,6 +125,11 @@ def plan_campaign(c: Campaign, base_dir: Path) -> Plan:
             raise ConfigError(f"{path}: heatmap: {bad[0]!r} is not one of {', '.join(GRID_AXES)}")
     for scn, _ in scenarios.values():
         _check_fault_sets(path, c, scn)
+    known = controller_variants()
+    block = "grid" if c.grid is not None else "random"
+    for i, name in enumerate(getattr(c, block).controller):
+        if name not in known:
+            raise ConfigError(f"{path}: {block}.controller[{i}]: {name!r} is not one of {', '.join(known)}")
     for gains in (c.grid.gains if c.grid is not None else ()):
         if not (Path(base_dir) / gains).is_file():
             raise ConfigError(f"{path}: grid.gains: {gains}: file not found (relative to the campaign file)")
@@ -239,6 +245,11 @@ def apply_params(scn: Scenario, params: dict, base_dir: Path = Path(".")) -> Sce
     if "plant_changes" in params:
         changes = tuple(PlantChange(**x) for x in params["plant_changes"])
     chosen = {k: params[k] for k in ("seed", "controller", "estimator", "model", "fault_model") if k in params}
+    if "controller" in params:          # a variant is its controller flown with its gains file
+        kind, gains = controller_variants()[params["controller"]]
+        chosen["controller"] = kind
+        if params["controller"] != kind:
+            chosen["gains"] = str(gains)
     if "gains" in params:
         chosen["gains"] = str((Path(base_dir) / params["gains"]).resolve())
     return replace(scn, faults=faults, plant_changes=changes, **chosen)

@@ -34,7 +34,7 @@ from ground.scenario import load_scenario
 from ground.scenario_run import TRANSPORTS, RunOptions, run_scenario
 from ground.view import start_view
 from mqshared.names import AXES, CONTROLLERS, UNITS
-from mqshared.resources import bundled_scenarios, scenario_path
+from mqshared.resources import bundled_scenarios, controller_variants, scenario_path
 from mqshared.strict_yaml import ConfigError
 
 
@@ -138,11 +138,12 @@ def _table(args) -> int:
     from ground.scenario import Expectations
 
     controllers = [c.strip() for c in args.controllers.split(",") if c.strip()]
-    bad = [c for c in controllers if c not in CONTROLLERS]
+    known = controller_variants()
+    bad = [c for c in controllers if c not in known]
     if not controllers:
         raise ValueError("--controllers: name at least one controller")
     if bad:
-        raise ValueError(f"--controllers: unknown {', '.join(bad)} (expected some of {', '.join(CONTROLLERS)})")
+        raise ValueError(f"--controllers: unknown {', '.join(bad)} (expected some of {', '.join(known)})")
     # Judged by each scenario's own expectations only; all bad input is found before any flight.
     campaign = Campaign(name="table", scenarios=tuple(str(scenario_path(f).resolve()) for f in args.files),
                         grid=Grid(controller=tuple(dict.fromkeys(controllers))),
@@ -160,7 +161,7 @@ def _table(args) -> int:
             failed = True
             continue
         scn, _ = plan.scenarios[params["scenario"]]
-        paper = getattr(scn.paper, params["controller"], None)
+        paper = getattr(scn.paper, params["controller"], None)      # Table 3 has the paper's forms only
         rows.append({**rec, "scenario": params["scenario"], "controller": params["controller"],
                      "paper": {a: getattr(paper, a) for a in AXES} if paper is not None else {}})
         failed |= not rec["passed"]

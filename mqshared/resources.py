@@ -20,6 +20,19 @@ def config_path(*parts: str) -> Path:
     return config_dir().joinpath(*parts)
 
 
+def controller_variants() -> dict[str, tuple[str, Path]]:
+    """Every bundled gains file by name: {name: (controller kind, path)}. A file is named after
+    its controller (bc.yaml) or the controller and a variant (bc_bounded.yaml, at2fbc_noadapt.yaml)."""
+    from mqshared.names import CONTROLLERS
+    out = {}
+    for p in sorted(config_path("controllers").glob("*.yaml")):
+        kind = p.stem if p.stem in CONTROLLERS else next(
+            (c for c in CONTROLLERS if p.stem.startswith(c + "_")), None)
+        if kind is not None:
+            out[p.stem] = (kind, p)
+    return out
+
+
 def bundled_scenarios() -> dict[str, Path]:
     """Bundled scenario files by name (the file name without .yaml), sorted."""
     folder = config_path("scenarios")

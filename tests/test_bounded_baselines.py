@@ -31,3 +31,25 @@ def test_at2fbc_without_adaptation_survives_but_loses_z_and_psi():
     assert not fixed.crashed and _max_xy_error(fixed) < 3.0
     a, f = adaptive.iae(), fixed.iae()
     assert f["z"] > 10 * a["z"] and f["psi"] > 10 * a["psi"]
+
+
+def test_a_campaign_or_table_names_a_variant_by_its_file():
+    from ground.campaign import apply_params
+    from ground.scenario import load_scenario
+    from mqshared.resources import controller_variants
+    variants = controller_variants()
+    assert {"bc_bounded", "pid_bounded", "at2fbc_noadapt", "at2fbc_table1", "bc"} <= set(variants)
+    assert variants["bc_bounded"][0] == "bc" and variants["at2fbc"] == ("at2fbc", GAINS / "at2fbc.yaml")
+    scn, _ = load_scenario(ROOT / "configs" / "scenarios" / "task1_rigid_truth.yaml")
+    flown = apply_params(scn, {"controller": "bc_bounded"})
+    assert flown.controller == "bc" and flown.gains == str(GAINS / "bc_bounded.yaml")
+    assert apply_params(scn, {"controller": "bc"}).gains is None
+
+
+def test_an_unknown_variant_is_refused_before_any_flight():
+    from ground.campaign import Campaign, Grid, plan_campaign
+    from mqshared.strict_yaml import ConfigError
+    c = Campaign(name="x", scenarios=(str(ROOT / "configs" / "scenarios" / "task1_rigid_truth.yaml"),),
+                 grid=Grid(controller=("bc_unbounded",)))
+    with pytest.raises(ConfigError, match="bc_unbounded"):
+        plan_campaign(c, ROOT)
