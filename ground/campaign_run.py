@@ -280,6 +280,30 @@ def _axis_value(params: dict, axis: str):
     return cell_label(params, [axis]).split("=", 1)[1] if axis in ("faults", "plant_changes") else v
 
 
+def _heat_panel(ax, recs, xs, ys, ax_x: str, ax_y: str, label_y: bool = True):
+    """One success-rate map of ``recs`` over (xs, ys), k/n written in each cell."""
+    import numpy as np
+    ok = np.zeros((len(ys), len(xs)))
+    n = np.zeros((len(ys), len(xs)))
+    for rec in recs:
+        i = _index(ys, _axis_value(rec["params"], ax_y))
+        j = _index(xs, _axis_value(rec["params"], ax_x))
+        n[i, j] += 1
+        ok[i, j] += rec["passed"]
+    rate = np.where(n > 0, ok / np.maximum(n, 1), np.nan)
+    im = ax.imshow(rate, vmin=0.0, vmax=1.0, cmap="RdYlGn", origin="lower", aspect="auto")
+    for i in range(len(ys)):
+        for j in range(len(xs)):
+            if n[i, j]:
+                ax.text(j, i, f"{ok[i, j]:.0f}/{n[i, j]:.0f}", ha="center", va="center", fontsize=8)
+    ax.set_xticks(range(len(xs)), [_tick(v) for v in xs], rotation=30, ha="right", fontsize=8)
+    ax.set_yticks(range(len(ys)), [_tick(v) for v in ys] if label_y else [], fontsize=8)
+    ax.set_xlabel(ax_x)
+    if label_y:
+        ax.set_ylabel(ax_y)
+    return im
+
+
 def write_figures(plan: Plan, records: dict, out: Path) -> list[Path]:
     try:
         import matplotlib
@@ -299,29 +323,21 @@ def write_figures(plan: Plan, records: dict, out: Path) -> list[Path]:
         ys = _ordered(plan, ax_y)
         if all(isinstance(v, float) for v in xs + ys) and plan.campaign.random is not None:
             xs, ys = _bins(xs), _bins(ys)
-        ok = np.zeros((len(ys), len(xs)))
-        n = np.zeros((len(ys), len(xs)))
-        for rec in flown:
-            i = _index(ys, _axis_value(rec["params"], ax_y))
-            j = _index(xs, _axis_value(rec["params"], ax_x))
-            n[i, j] += 1
-            ok[i, j] += rec["passed"]
-        rate = np.where(n > 0, ok / np.maximum(n, 1), np.nan)
-        fig, ax = plt.subplots(figsize=(1.2 * len(xs) + 3, 0.6 * len(ys) + 2.5))
-        im = ax.imshow(rate, vmin=0.0, vmax=1.0, cmap="RdYlGn", origin="lower", aspect="auto")
-        for i in range(len(ys)):
-            for j in range(len(xs)):
-                if n[i, j]:
-                    ax.text(j, i, f"{ok[i, j]:.0f}/{n[i, j]:.0f}", ha="center", va="center", fontsize=8)
-        ax.set_xticks(range(len(xs)), [_tick(v) for v in xs], rotation=30, ha="right", fontsize=8)
-        ax.set_yticks(range(len(ys)), [_tick(v) for v in ys], fontsize=8)
-        ax.set_xlabel(ax_x)
-        ax.set_ylabel(ax_y)
-        ax.set_title(f"{plan.campaign.name}: success rate ({len(flown)} runs)")
-        fig.colorbar(im, ax=ax, label="success rate")
-        fig.tight_layout()
+        # One panel per controller when the controller varies and is not a map axis.
+        split = "controller" in plan.axes and "controller" not in axes
+        panels = _ordered(plan, "controller") if split else [None]
+        fig, grid = plt.subplots(1, len(panels), squeeze=False,
+                                 figsize=(1.0 * len(xs) * len(panels) + 4.0, 0.6 * len(ys) + 2.5))
+        for k, (ax, panel) in enumerate(zip(grid[0], panels)):
+            recs = [r for r in flown if panel is None or r["params"].get("controller") == panel]
+            im = _heat_panel(ax, recs, xs, ys, ax_x, ax_y, label_y=k == 0)
+            ax.set_title(f"{panel} ({len(recs)} runs)" if split else
+                         f"{plan.campaign.name}: success rate ({len(recs)} runs)", fontsize=9)
+        if split:
+            fig.suptitle(f"{plan.campaign.name}: success rate", fontsize=10)
+        fig.colorbar(im, ax=list(grid[0]), label="success rate")
         written.append(out / "success_heatmap.png")
-        fig.savefig(written[-1], dpi=110)
+        fig.savefig(written[-1], dpi=110, bbox_inches="tight")
         plt.close(fig)
     if flown:
         fig, grid = plt.subplots(2, 3, figsize=(11, 6))

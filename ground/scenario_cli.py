@@ -99,9 +99,10 @@ def table_markdown(rows: list[dict], controllers: list[str], window: tuple[float
     out = []
     for scenario in dict.fromkeys(r["scenario"] for r in rows):
         runs = {r["controller"]: _in_window(r, window) for r in rows if r["scenario"] == scenario}
-        head = ["State"]
+        with_paper = [c for c in controllers if runs.get(c, {}).get("paper")]   # Table 3 has values for
+        head = ["State"]                                                          # the paper's forms only
         for c in controllers:
-            head += [f"{c} (ours)", f"{c} (paper)"]
+            head += [f"{c} (ours)"] + ([f"{c} (paper)"] if c in with_paper else [])
         head.append("bound")
         span = "the scenario's window" if window is None else f"{window[0]:g}-{window[1]:g} s"
         out += [f"### {scenario} (IAE over {span})", "", "| " + " | ".join(head) + " |",
@@ -113,7 +114,7 @@ def table_markdown(rows: list[dict], controllers: list[str], window: tuple[float
                 r = runs.get(c)
                 ours = "-" if r is None else _fmt(r["iae"][a]) + (" (crashed)" if r["crashed"] else "")
                 paper = (r or {}).get("paper", {}).get(a) if r else None
-                cells += [ours, _fmt(paper)]
+                cells += [ours] + ([_fmt(paper)] if c in with_paper else [])
             cells.append(_fmt(bound.get(a)))
             out.append("| " + " | ".join(cells) + " |")
         out.append("")

@@ -3,8 +3,9 @@
 Two proofs. (1) The source of every module that flies (sim, autopilot, shared code) makes no
 matrix product (BLAS picks its kernel per CPU) and calls no numpy transcendental (np.exp on
 AVX-512 differs from the scalar libm result in the last bit for ~5 % of inputs). (2) A flight
-through the faults run with numpy's CPU dispatch cut down to the x86-64 baseline gives the
-same bits as one with every feature this CPU has.
+through the faults (sensors, EKF, AT2FBC, FDI, allocation, plant: the in-process pair) run with
+numpy's CPU dispatch cut down to the x86-64 baseline gives the same bits as one with every
+feature this CPU has.
 """
 import ast
 import hashlib
@@ -82,14 +83,26 @@ def test_checker_allows_scalar_math_and_elementwise_numpy():
 FLIGHT = """
 import hashlib, math, sys
 import numpy as np
-sys.path.insert(0, "tests")
-import closed_loop as cl
+from autopilot.settings import load_settings
+from autopilot.vehicle import Vehicle
+from ground.missions_format import load_mission
+from mqharness.lockstep import LockstepPair
+from mqshared.airframe import load_airframe
+from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
+from sim.config import load_sim_config
+from sim.faults import FaultEvent, FaultSchedule
 x = np.linspace(-200.0, 0.0, 20001)
 simd_exp = int((np.exp(x) != np.array([math.exp(v) for v in x.tolist()])).sum())
-f = cl.fly("at2fbc", t_end_s=18.0, faults=cl.TASK1_FAULTS)
-h = hashlib.sha256()
-for rec in (f.t, f.p, f.euler, f.w, f.wrench):     # as flown (error() post-processes with np.angle)
-    h.update(np.ascontiguousarray(rec).tobytes())
+# Task 1 on noisy sensors, the EKF, AT2FBC and the FDI, through Task 1's faults (at 8 s here).
+faults = FaultSchedule(tuple(FaultEvent(8.0, m, b) for m, b in ((1, 0.95), (2, 0.95), (5, 0.5))))
+sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), schedule=faults, seed=3)
+vehicle = Vehicle(load_settings("at2fbc", "ekf", autostart_at_s=3.0))
+assert vehicle.commander.set_mission(load_mission("configs/missions/task1_rectangle.yaml")).ok
+pair, h = LockstepPair(sim, vehicle), hashlib.sha256()
+while sim.time_usec < 14_000_000:
+    pair.step(0.0)
+    h.update(pair.last_datagram)          # what the sim sent: truth and sensors, as flown
+    h.update(pair.last_answer)            # the vehicle's answer: its rotor commands
 print(h.hexdigest(), simd_exp)
 """
 # Every x86 feature numpy may dispatch on above the x86-64-v2 baseline.
