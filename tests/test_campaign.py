@@ -212,7 +212,7 @@ def test_table_is_a_campaign_over_controllers(tmp_path, capsys):
     out = tmp_path / "table"
     assert main(["table", str(tmp_path / "short.yaml"), "--controllers", "at2fbc,pid", "--out", str(out)]) == 0
     text = capsys.readouterr().out
-    assert "| State | at2fbc (ours) | at2fbc (paper) | pid (ours) | pid (paper) |" in text
+    assert "| State | at2fbc (ours) | pid (ours) | bound |" in text      # no Table 3 values: no paper column
     rows = json.loads((out / "table.json").read_text())
     assert [r["controller"] for r in rows] == ["at2fbc", "pid"] and all(r["iae"]["x"] > 0 for r in rows)
     assert len(load_records(out / "runs.jsonl")) == 2
