@@ -28,6 +28,10 @@ discrete 250 Hz loop does not chatter without bound; a smaller phi chatters
 more, as in the paper's Fig. 9. chi is clamped (anti-windup, ours).
 Assumed as in bc: attitude setpoint derivatives zero, nominal drag and
 Euler-rate coupling in f, heading-frame position errors.
+Bounded variant (configs/controllers/ibsmc_bounded.yaml; rate_max > 0): on roll and
+pitch the surface's virtual rate -A e - K chi is clipped to +-rate_max (AT2FBC's
+envelope), so s = e' minus that bounded rate; the law is unchanged while unclipped.
+The horizontal channels may then take gentler position gains than z (xy_scale).
 
 Frames NED/FRD. Units SI. Must not: import pymavlink, sockets or clocks, or print.
 """
@@ -56,6 +60,10 @@ class IBSMCGains:
     chi_max_att: float = gain("IB_CHI2_MAX", 0.0, 10.0, "rad s", "clamp of the attitude error integral")
     tilt_max: float = gain("IB_TILT_MAX", 0.05, 1.2, "rad", "roll/pitch setpoint limit (ours)")
     u1_min_g: float = gain("IB_U1_MIN_G", 0.0, 1.0, "", "U1 floor, fraction of nominal m g (ours)")
+    rate_max: float = gain("IB_RATE_MAX", 0.0, 10.0, "rad/s",
+                           "bounded variant: roll/pitch virtual-rate limit; 0 = Table 2's form", 0.0)
+    xy_scale: float = gain("IB_XY_SCALE", 0.01, 1.0, "",
+                           "bounded variant: x/y position gains K1, A1, eps1, Q1 times this (z keeps them)", 1.0)
 
 
 def _sat(x: float) -> float:
@@ -82,10 +90,17 @@ class IBSMC:
         self._chi = [0.0] * 6
         self._s = [0.0] * 6
 
-    def _law(self, i, e, de, dt, k, a, eps, q, phi, chi_max) -> float:
-        """-A e' - K e - eps sat(s/phi) - Q s for channel i, s = e' + A e + K chi."""
+    def _law(self, i, e, de, dt, k, a, eps, q, phi, chi_max, rate_max=0.0) -> float:
+        """-A e' - K e - eps sat(s/phi) - Q s for channel i, s = e' + A e + K chi;
+        with rate_max > 0 the virtual rate -(A e + K chi) is clipped and, while it is,
+        its derivative -A e' - K e drops out."""
         self._chi[i] = _clamp(self._chi[i] + e * dt, chi_max)
-        s = de + a * e + k * self._chi[i]
+        virtual = -(a * e + k * self._chi[i])
+        if rate_max > 0.0 and not -rate_max < virtual < rate_max:
+            s = de - _clamp(virtual, rate_max)
+            self._s[i] = s
+            return -eps * _sat(s / phi) - q * s
+        s = de + a * e + k * self._chi[i]            # Table 2's form, as written there
         self._s[i] = s
         return -a * de - k * e - eps * _sat(s / phi) - q * s
 
@@ -94,15 +109,17 @@ class IBSMC:
         m, grav = n.mass_kg, n.gravity_m_s2
         e, de, a_ref = tracking_errors(est, ref)
         v = velocity_heading(est)
+        xy = g.xy_scale
         acc = [a_ref[i] + n.linear_drag_n_s_m[i] / m * v[i]
-               + self._law(i, e[i], de[i], dt_s, g.k_pos, g.a_pos, g.eps_pos, g.q_pos, g.phi_pos,
-                           g.chi_max_pos)
+               + self._law(i, e[i], de[i], dt_s, *((g.k_pos, g.a_pos, g.eps_pos, g.q_pos) if i == 2 else
+                                                   (g.k_pos * xy, g.a_pos * xy, g.eps_pos * xy, g.q_pos * xy)),
+                           g.phi_pos, g.chi_max_pos)
                for i in range(3)]
         u1, phi_d, theta_d = thrust_and_tilt(acc[0], acc[1], acc[2], m, grav, g.tilt_max, g.u1_min_g * m * grav)
         u2, u3, u4 = attitude_torques(
             n, (phi_d, theta_d), est, ref,
             lambda i, ea, dea: self._law(3 + i, ea, dea, dt_s, g.k_att, g.a_att, g.eps_att, g.q_att,
-                                         g.phi_att, g.chi_max_att))
+                                         g.phi_att, g.chi_max_att, g.rate_max if i < 2 else 0.0))
         return Wrench(u1, u2, u3, u4)
 
     def adapt(self) -> None:

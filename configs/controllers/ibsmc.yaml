@@ -14,3 +14,5 @@ chi_max_pos: 0.3     # ours: anti-windup, m s (K1 chi <= 0.9 m/s^2)
 chi_max_att: 0.5     # ours: rad s
 tilt_max: 0.3        # ours
 u1_min_g: 0.1        # ours
+rate_max: 0.0        # Table 2's form: no rate bound (ibsmc_bounded.yaml has AT2FBC's envelope)
+xy_scale: 1.0        # Table 2's position gains on x and y as on z
