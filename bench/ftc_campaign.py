@@ -30,22 +30,20 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-from task1_seeds import MISSION, START_S, wire_items  # noqa: E402
-
 from autopilot.fdi.decision import RotorHealth  # noqa: E402
 from autopilot.settings import load_settings  # noqa: E402
 from autopilot.vehicle import Vehicle  # noqa: E402
 from ground.missions_format import load_mission  # noqa: E402
+from mqharness.lockstep import LockstepPair  # noqa: E402
 from mqshared.airframe import load_airframe  # noqa: E402
-from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink  # noqa: E402
+from mqshared.names import AXES, TASK1_FAULTS as TASK1  # noqa: E402
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation  # noqa: E402
 from sim.config import load_sim_config  # noqa: E402
 from sim.faults import FaultEvent, FaultSchedule, PlantChange  # noqa: E402
-from sim.link.codec import Encoder, split_actuator_controls  # noqa: E402
 
-AXES = ("x", "y", "z", "phi", "theta", "psi")
-TASK1 = ((15.0, 1, 0.95), (15.0, 2, 0.95), (15.0, 5, 0.5))
+ROOT = Path(__file__).resolve().parents[1]
+MISSION = ROOT / "configs" / "missions" / "task1_rectangle.yaml"
+START_S = 3.0                       # the scenarios' start_at_s
 TASK3 = ((10.0, 1.2, 1.2), (20.0, 1.0, 1.0))
 WIND = {"SIM_WIND_SPD": 3.0, "SIM_WIND_DIR": 270.0, "SIM_WIND_TURB": 1.0, "SIM_DRAG_CDA": 0.05}
 
@@ -70,25 +68,17 @@ def fly(job: Job) -> dict:
     sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
                            schedule, job.seed, job.noise, wind=dict(job.wind))
     vehicle = Vehicle(load_settings("at2fbc", job.estimator, autostart_at_s=START_S, ftc=job.ftc))
-    if not vehicle.commander.set_mission(wire_items(load_mission(MISSION))).ok:
+    if not vehicle.commander.set_mission(load_mission(MISSION)).ok:
         raise SystemExit("the vehicle refused the Task 1 mission")
-    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
-    armed_bit = mavlink.MAV_MODE_FLAG_SAFETY_ARMED
+    pair = LockstepPair(sim, vehicle)          # the in-process pair (mqharness), as a scenario flies it
     t_end = START_S + job.run_s
     rows, est_rows, decisions, texts = [], [], [], []
     tilt_max = 0.0
     prev = [RotorHealth.HEALTHY] * 6
     while sim.time_usec * 1e-6 <= t_end + 1e-9 and not sim.plant.crashed:
-        truth, reading, gps = sim.sense()
-        parts = [enc.hil_sensor(reading)]
-        if gps is not None:
-            parts.append(enc.hil_gps(gps))
-        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        box = vehicle.on_hil_datagram(b"".join(parts), 0.0)
+        truth, t = sim.plant.truth(), sim.time_usec * 1e-6      # what this period's HIL_SENSOR carries
+        box = pair.step(0.0)
         texts += [line for line in box.log if line.startswith(("Motor", "FTC"))]
-        found, _ = split_actuator_controls(box.hil[0])
-        _, _, controls, mode = found[0]
-        t = sim.time_usec * 1e-6
         out, fdi = vehicle._out, vehicle._fdi
         if t >= START_S - 1e-9 and out is not None and out.armed:
             ref = out.reference
@@ -103,7 +93,6 @@ def fly(job: Job) -> dict:
                 if h is not prev[i]:
                     decisions.append((t - START_S, i + 1, h.value))
             prev = list(fdi.health)
-        sim.advance(sim.command_from_controls(controls[:6], bool(mode & armed_bit)))
     a = np.array(rows)
     sel = a[:, 0] <= START_S + job.duration_s + 1e-9
     iae = {ax: float(np.trapezoid(np.abs(a[sel, i + 1]), a[sel, 0])) for i, ax in enumerate(AXES)}
