@@ -140,7 +140,7 @@ def _row(r: dict) -> str:
 def suites(seeds: int = 30):
     s = {}
     s["healthy"] = [Job(f"healthy truth ftc={f}", ftc=f) for f in (False, True)]
-    s["task1"] = [Job(f"task1 truth", ftc=f, faults=TASK1) for f in (False, True)] + \
+    s["task1"] = [Job("task1 truth", ftc=f, faults=TASK1) for f in (False, True)] + \
         [Job(f"task1 ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n, faults=TASK1)
          for f in (False, True) for n in (1, 2, 3)]
     s["healthy_ekf"] = [Job(f"healthy ekf seed {n}", estimator="ekf", noise=True, seed=n) for n in range(1, seeds + 1)]

@@ -27,7 +27,7 @@ import numpy as np
 from ground.scenario import AxisValues, Expectations, FaultEvent, PlantChange, Scenario, judge, load_scenario
 from mqshared.metrics import wilson_interval
 from mqshared.resources import controller_variants
-from mqshared.names import AXES, CONTROLLERS, HORIZONTAL_AXES
+from mqshared.names import AXES, HORIZONTAL_AXES
 from mqshared.strict_yaml import ConfigError, load_file
 
 # PX4's failure tests' verdict: no crash, the mission completed, max horizontal error < 5 m.

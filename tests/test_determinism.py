@@ -8,7 +8,6 @@ numpy's CPU dispatch cut down to the x86-64 baseline gives the same bits as one 
 feature this CPU has.
 """
 import ast
-import hashlib
 import os
 import subprocess
 import sys

@@ -1,6 +1,5 @@
 """The FDI layer (autopilot/fdi): rotor-effectiveness estimator, decisions, hover feasibility,
 and the effectiveness-driven allocator, flown in process against the plant (tests/closed_loop.py)."""
-import math
 
 import numpy as np
 import pytest
