@@ -30,8 +30,8 @@ from __future__ import annotations
 
 import math
 
-from autopilot.estimation.attitude import (TILT_GPS, TILT_GRAVITY, TILT_NONE, AttitudeFilter,
-                                           attitude_from_vectors)
+from autopilot.estimation.alignment import StaticAlignment
+from autopilot.estimation.attitude import TILT_GPS, TILT_GRAVITY, TILT_NONE, AttitudeFilter
 from autopilot.estimation.config import EstimatorConfig
 from autopilot.estimation.position import AxisFilter, pressure_altitude_m
 from autopilot.topics import GpsSample, GroundTruth, SensorSample, StateEstimate
@@ -77,10 +77,7 @@ class ComplementaryEstimator:
     def reset(self) -> None:
         """Forget everything: origin, attitude, filters. The next samples re-initialise."""
         self._t_usec: int | None = None
-        self._init_s = 0.0
-        self._init_n = 0
-        self._init_sums = [0.0] * 9          # accel xyz, gyro xyz, mag xyz
-        self._init_mag_n = 0
+        self._alignment = StaticAlignment()
         self._att_init = False
         self._att_converged = False
         self._conv_err = math.inf
@@ -237,29 +234,10 @@ class ComplementaryEstimator:
                 axis.reset(z, axis.v, axis.b, c.init_pos_sigma_m, sv, sb)
 
     def _accumulate_init(self, s: SensorSample, dt: float) -> None:
-        sums = self._init_sums
-        for i, v in enumerate(s.accel_B_m_s2 + s.gyro_B_rad_s):
-            sums[i] += v
-        self._init_n += 1
-        if s.mag_fresh:
-            for i, v in enumerate(s.mag_B_gauss):
-                sums[6 + i] += v
-            self._init_mag_n += 1
-        self._init_s += dt
-        if self._init_s < self.config.init_time_s:
+        a = self._alignment.add(s, dt, self.config)
+        if a is None:
             return
-        n = self._init_n
-        f_B = (sums[0] / n, sums[1] / n, sums[2] / n)
-        gyro_B = (sums[3] / n, sums[4] / n, sums[5] / n)
-        m = self._init_mag_n
-        m_B = (sums[6] / m, sums[7] / m, sums[8] / m) if m else None
-        q = attitude_from_vectors(f_B, m_B, math.radians(self.config.mag_declination_deg))
-        g = self.config.gravity_m_s2
-        # Still: |f| within 5 % of g and a mean rate no real gyro bias reaches. Only then
-        # is the mean rate the bias; otherwise the filter learns it in flight.
-        still = abs(math.sqrt(sum(v * v for v in f_B)) - g) < 0.05 * g and \
-            math.sqrt(sum(v * v for v in gyro_B)) < self.config.gyro_bias_max_rad_s
-        self.attitude.reset(q, gyro_B if still else (0.0, 0.0, 0.0))
+        self.attitude.reset(a.q_WB, a.gyro_bias_B_rad_s or (0.0, 0.0, 0.0))
         self._att_init = True
 
     def _track_convergence(self, dt: float) -> None:

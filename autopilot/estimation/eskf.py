@@ -42,7 +42,7 @@ import math
 
 import numpy as np
 
-from autopilot.estimation.attitude import attitude_from_vectors
+from autopilot.estimation.alignment import StaticAlignment
 from autopilot.estimation.config import EstimatorConfig
 from autopilot.estimation.position import pressure_altitude_m
 from autopilot.topics import EstimatorHealth, GpsSample, GroundTruth, SensorSample, StateEstimate
@@ -96,10 +96,7 @@ class ErrorStateEkf:
     def reset(self) -> None:
         """Forget everything; the next samples re-initialise."""
         self._t_usec: int | None = None
-        self._init_s = 0.0
-        self._init_n = 0
-        self._init_sums = [0.0] * 9
-        self._init_mag_n = 0
+        self._alignment = StaticAlignment()
         self._att_init = False
         self._origin: GeoOrigin | None = None
         self._origin_sums = [0.0, 0.0, 0.0]
@@ -507,31 +504,16 @@ class ErrorStateEkf:
     # ---------------------------------------------------------------- initialisation
 
     def _accumulate_init(self, s: SensorSample, dt: float) -> None:
-        sums = self._init_sums
-        for i, v in enumerate(s.accel_B_m_s2 + s.gyro_B_rad_s):
-            sums[i] += v
-        self._init_n += 1
-        if s.mag_fresh:
-            for i, v in enumerate(s.mag_B_gauss):
-                sums[6 + i] += v
-            self._init_mag_n += 1
-        self._init_s += dt
         c = self.config
-        if self._init_s < c.init_time_s:
+        a = self._alignment.add(s, dt, c)
+        if a is None:
             return
-        n = self._init_n
-        f_B = (sums[0] / n, sums[1] / n, sums[2] / n)
-        gyro_B = (sums[3] / n, sums[4] / n, sums[5] / n)
-        m = self._init_mag_n
-        m_B = (sums[6] / m, sums[7] / m, sums[8] / m) if m else None
-        self.q = attitude_from_vectors(f_B, m_B, math.radians(c.mag_declination_deg))
+        self.q = a.q_WB
         self._R = _rot(self.q)
-        g = c.gravity_m_s2
-        still = abs(math.sqrt(sum(v * v for v in f_B)) - g) < 0.05 * g and \
-            math.sqrt(sum(v * v for v in gyro_B)) < c.gyro_bias_max_rad_s
-        self.bg = list(gyro_B) if still else [0.0, 0.0, 0.0]
+        still = a.gyro_bias_B_rad_s is not None
+        self.bg = list(a.gyro_bias_B_rad_s) if still else [0.0, 0.0, 0.0]
         tilt = math.radians(c.init_tilt_sigma_deg) ** 2
-        yaw = math.radians(c.init_yaw_sigma_deg if m else 180.0) ** 2
+        yaw = math.radians(c.init_yaw_sigma_deg if a.has_mag else 180.0) ** 2
         sbg = (c.gyro_bias_max_rad_s / 10.0 if still else c.gyro_bias_max_rad_s) ** 2
         diag = ([tilt, tilt, yaw] + [c.init_vel_sigma_m_s ** 2] * 3 + [c.init_pos_sigma_m ** 2] * 3
                 + [sbg] * 3 + [c.accel_bias_prior_sigma_m_s2 ** 2] * 3)
