@@ -13,23 +13,10 @@ from ground.campaign_run import CampaignOptions, load_records, run_campaign
 from ground.scenario import load_scenario
 from mqshared.metrics import wilson_interval
 from mqshared.strict_yaml import ConfigError
+from short_scenario import short_scenario
 
-SHORT = """
-name: short_camp
-mission:
-  takeoff: {alt_m: 1.5, climb_speed_m_s: 1.0, yaw_deg: 0.0}
-  waypoints:
-    - {north_m: 0.5, east_m: 0.0, alt_m: 1.5, speed_m_s: 0.5, hold_s: 0.5}
-  land: false
-duration_s: 2.5
-run_s: 3.0
-estimator: truth
-noise: false
-start_at_s: 0.5
-faults:
-  - {t_s: 1.5, motor: 4, loss: 0.3}
-  - {t_s: 2.0, motor: 1, loss: 0.2}
-"""
+SHORT = short_scenario("short_camp", hold_s=0.5, duration_s=2.5, run_s=3.0,
+                       faults=((1.5, 4, 0.3), (2.0, 1, 0.2)))
 GRID = """
 name: tiny
 scenarios: [short.yaml]

@@ -6,25 +6,10 @@ import pytest
 from ground.scenario_cli import main as scenario_main
 from ground.tlog import read_tlog
 from mqshared.mavlink_ids import SYSTEM_ID
+from short_scenario import short_scenario
 
-SHORT = """
-name: short_transport
-mission:
-  takeoff: {alt_m: 1.5, climb_speed_m_s: 1.0, yaw_deg: 0.0}
-  waypoints:
-    - {north_m: 0.5, east_m: 0.0, alt_m: 1.5, speed_m_s: 0.5, hold_s: 0.5}
-  land: false
-duration_s: 3.0
-run_s: 3.5
-estimator: ekf
-noise: true
-seed: 7
-start_at_s: 2.5
-faults:
-  - {t_s: 1.5, motor: 4, loss: 0.3}
-expectations:
-  no_crash: true
-"""
+SHORT = short_scenario("short_transport", hold_s=0.5, duration_s=3.0, run_s=3.5, estimator="ekf", noise=True, seed=7,
+                       start_at_s=2.5, faults=((1.5, 4, 0.3),), extra="expectations:\n  no_crash: true\n")
 TIMINGS = {"rtf", "flight_wall_s", "wall_s"}
 
 

@@ -8,27 +8,10 @@ from ground.scenario import AxisValues, Expectations, judge, load_scenario, sim_
 from ground.scenario_cli import main as scenario_main
 from mqshared.strict_yaml import ConfigError
 from sim.faults import load_fault_schedule
+from short_scenario import short_scenario
 
-SHORT = """
-name: short_hover
-mission:
-  takeoff: {alt_m: 1.5, climb_speed_m_s: 1.0, yaw_deg: 0.0}
-  waypoints:
-    - {north_m: 0.5, east_m: 0.0, alt_m: 1.5, speed_m_s: 0.5, hold_s: 1.0}
-  land: false
-duration_s: 4.0
-run_s: 4.5
-estimator: truth
-noise: false
-start_at_s: 0.5
-faults:
-  - {t_s: 2.0, motor: 4, loss: 0.2}
-expectations:
-  no_crash: true
-  mission_completed: true
-  iae_max: {z: 1.5}
-  max_error_min: {x: 0.0}
-"""
+SHORT = short_scenario("short_hover", extra="expectations:\n  no_crash: true\n  mission_completed: true\n"
+                                            "  iae_max: {z: 1.5}\n  max_error_min: {x: 0.0}\n")
 
 
 def write(tmp_path, text, name="s.yaml"):

@@ -16,6 +16,7 @@ sync_api = pytest.importorskip("playwright.sync_api", reason="browser tests need
 from ground.sitl import SitlOptions, launch  # noqa: E402
 from mqshared.mavlink_ids import LOOPBACK  # noqa: E402
 from view_helpers import ROOT, ViewProcess, free_udp_port, launch_chromium  # noqa: E402
+from short_scenario import short_scenario
 
 pytestmark = [pytest.mark.e2e, pytest.mark.timeout(150)]
 MISSION = "configs/missions/task1_rectangle.yaml"      # takeoff to 3 m, then north 4 m first
@@ -111,21 +112,7 @@ def test_the_page_follows_a_live_flight_while_mq_gcs_status_also_gets_telemetry(
           f"status N {status_north} at {status_t} s vs page {page_north:.2f}", file=sys.stderr)
 
 
-SHORT_SCENARIO = """
-name: view_short
-mission:
-  takeoff: {alt_m: 1.5, climb_speed_m_s: 1.0, yaw_deg: 0.0}
-  waypoints:
-    - {north_m: 0.5, east_m: 0.0, alt_m: 1.5, speed_m_s: 0.5, hold_s: 1.0}
-  land: false
-duration_s: 4.0
-run_s: 4.5
-estimator: truth
-noise: false
-start_at_s: 0.5
-faults:
-  - {t_s: 2.0, motor: 4, loss: 0.2}
-"""
+SHORT_SCENARIO = short_scenario("view_short")
 
 
 def test_mq_scenario_run_view_serves_the_runs_own_telemetry(tmp_path):
