@@ -9,6 +9,8 @@ from __future__ import annotations
 from importlib import resources
 from pathlib import Path
 
+from mqshared.names import CONTROLLERS
+
 
 def config_dir() -> Path:
     """The bundled configs/ directory (a real directory: the package is never zipped)."""
@@ -23,7 +25,6 @@ def config_path(*parts: str) -> Path:
 def controller_variants() -> dict[str, tuple[str, Path]]:
     """Every bundled gains file by name: {name: (controller kind, path)}. A file is named after
     its controller (bc.yaml) or the controller and a variant (bc_bounded.yaml, at2fbc_noadapt.yaml)."""
-    from mqshared.names import CONTROLLERS
     out = {}
     for p in sorted(config_path("controllers").glob("*.yaml")):
         kind = p.stem if p.stem in CONTROLLERS else next(
