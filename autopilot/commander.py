@@ -22,7 +22,8 @@ API (the wiring calls; commands act on the state of the last update()):
   c.check_mission(items)  (dry run)   c.note(text, severity)  (a line for the events)
   -> Result(outcome, reason, code); a refused command changes nothing.
 
-Modes (disarmed: any mode may be selected, nothing flies; every disarm -> HOLD):
+Modes (rows of mqshared/flight_modes.py: plan, arming and entry rules; disarmed: any
+selectable mode may be chosen, nothing flies; every disarm -> HOLD):
   mode     on the ground, armed              in the air
   HOLD     rotors idle (output.idle)         hold where HOLD began, v = 0
   TAKEOFF  climb at this xy to the altitude (NAV_TAKEOFF's or MIS_TAKEOFF_ALT), hold
@@ -31,7 +32,8 @@ Modes (disarmed: any mode may be selected, nothing flies; every disarm -> HOLD):
   LAND     idle, disarm after COM_DISARM_LAND   descend at MPC_LAND_SPEED, disarm on touchdown
   RTL      refused                           climb to RTL_RETURN_ALT, fly home, land
 Arming is refused (DENIED + reason) without HIL sensor data, without a valid
-estimate, in MISSION without a flyable mission, in LAND/RTL, or in the air
+estimate, in MISSION without a flyable mission, in a mode the table marks not
+armable (LAND, RTL), or in the air
 unless forced. Arming in TAKEOFF or MISSION takes off at once. Disarming in the
 air is refused unless forced (MAVLink's param2 = 21196, passed as ``force``).
 A mission upload is refused while the mission is being flown in the air.
@@ -73,6 +75,7 @@ from autopilot.navigation import (FlightParams, MissionError, Navigator, Speeds,
 from autopilot.commander_types import (CommanderOutput, Event, EventKind, MissionState, Outcome, Result,
                                        Severity)
 from autopilot.topics import FlightMode, LandedState, Reference, StateEstimate
+from mqshared.flight_modes import MODES, Plan
 from mqshared.geo import GeoOrigin
 
 _ZERO = (0.0, 0.0, 0.0)
@@ -109,6 +112,22 @@ _AIRBORNE = (LandedState.TAKEOFF, LandedState.IN_AIR, LandedState.LANDING)
 _ON_GROUND, _TAKEOFF, _IN_AIR, _LANDING = (LandedState.ON_GROUND, LandedState.TAKEOFF,
                                            LandedState.IN_AIR, LandedState.LANDING)
 _DLL_MODES = {1: FlightMode.HOLD, 2: FlightMode.RTL, 3: FlightMode.LAND}
+_SPEC = {FlightMode[m.name]: m for m in MODES}       # each mode's row of the shared table
+_ARMABLE = [m.name for m in MODES if m.armable and m.gcs_selectable]
+_ARMABLE_TEXT = ", ".join(_ARMABLE[:-1]) + " or " + _ARMABLE[-1] if len(_ARMABLE) > 1 else "".join(_ARMABLE)
+
+
+def _flies(mode: FlightMode, plan: Plan) -> bool:
+    return _SPEC[mode].plan is plan
+
+
+def _steps(plan: Plan, takeoff_alt_m: float, p: FlightParams) -> tuple:
+    """The navigator steps of a plan other than MISSION."""
+    if plan is Plan.TAKEOFF:
+        return takeoff_steps(takeoff_alt_m)
+    if plan is Plan.LAND:
+        return land_steps()
+    return rtl_steps(p.rtl_return_alt_m) if plan is Plan.RTL else ()
 
 
 class Commander:
@@ -191,7 +210,7 @@ class Commander:
 
     # -- commands -------------------------------------------------------------
     def _mission_needed(self, mode: FlightMode) -> Result | None:
-        if mode is FlightMode.MISSION and not self._flyable:
+        if _SPEC[mode].needs_mission and not self._flyable:
             return _denied("no mission loaded")
         return None
 
@@ -205,13 +224,13 @@ class Commander:
         refusal = self._mission_needed(self._mode)
         if refusal is not None:
             return refusal
-        if self._mode in (FlightMode.LAND, FlightMode.RTL):
-            return _denied(f"cannot arm in {self._mode.name}: select HOLD, TAKEOFF or MISSION")
+        if not _SPEC[self._mode].armable:
+            return _denied(f"cannot arm in {self._mode.name}: select {_ARMABLE_TEXT}")
         if self._in_air() and not force:
             return _denied("not on the ground: arming in the air needs force")
         self._armed = True
         self._speeds = Speeds.from_params(self._params)
-        if self._mode is FlightMode.MISSION:
+        if _flies(self._mode, Plan.MISSION):
             self._restart_if_complete()
         self._ground_since = self._t
         self._emit(EventKind.ARMED, f"Armed in {self._mode.name}")
@@ -238,13 +257,15 @@ class Commander:
             return _denied(f"unknown mode {mode!r}")
         if mode is self._mode:
             return _OK
+        if not _SPEC[mode].gcs_selectable:
+            return _denied(f"mode {mode.name} is not selectable by command")
         refusal = self._mission_needed(mode)
         if refusal is not None:
             return refusal
-        if self._armed and mode is FlightMode.RTL and not self._in_air():
-            return _denied("on the ground: RTL refused")
+        if self._armed and _SPEC[mode].airborne_only and not self._in_air():
+            return _denied(f"on the ground: {mode.name} refused")
         self._set_mode(mode, "by command")
-        if mode is FlightMode.MISSION:
+        if _flies(mode, Plan.MISSION):
             self._restart_if_complete()
         if self._armed:
             self._plan(mode, self._params.takeoff_alt_m)
@@ -253,7 +274,7 @@ class Commander:
     def _set_mode(self, mode: FlightMode, why: str) -> None:
         if mode is self._mode:
             return
-        if self._mode is FlightMode.MISSION:
+        if _flies(self._mode, Plan.MISSION):
             self._leave_mission()
         self._mode = mode
         self._emit(EventKind.MODE, f"Mode {mode.name} ({why})")
@@ -305,8 +326,8 @@ class Commander:
         self._current = seq
         if self._mission_state is MissionState.COMPLETE:
             self._mission_state = MissionState.NOT_STARTED
-        if self._armed and self._mode is FlightMode.MISSION:
-            self._plan(FlightMode.MISSION, self._params.takeoff_alt_m)
+        if self._armed and _flies(self._mode, Plan.MISSION):
+            self._plan(self._mode, self._params.takeoff_alt_m)
         self._emit(EventKind.MISSION_CURRENT, f"Mission item {seq} is current", Severity.DEBUG, seq)
         return _OK
 
@@ -321,7 +342,7 @@ class Commander:
 
     def check_mission(self, items: Sequence[MissionItem]) -> Result:
         """Would set_mission(items) be accepted now? Changes nothing."""
-        if self._armed and self._mode is FlightMode.MISSION and self._in_air():
+        if self._armed and _flies(self._mode, Plan.MISSION) and self._in_air():
             return Result(Outcome.TEMPORARILY_REJECTED, "mission in progress: switch to HOLD first")
         try:
             mission_steps(tuple(items), self._origin or _provisional_origin(items), self._params)
@@ -358,14 +379,13 @@ class Commander:
 
     def _plan(self, mode: FlightMode, takeoff_alt_m: float) -> None:
         est, p = self._est, self._params
-        steps = {FlightMode.HOLD: (), FlightMode.TAKEOFF: takeoff_steps(takeoff_alt_m),
-                 FlightMode.LAND: land_steps(), FlightMode.RTL: rtl_steps(p.rtl_return_alt_m)}
+        plan = _SPEC[mode].plan
         yaw = self._nav.reference(self._t).yaw_rad if self._nav is not None else est.euler_rad[2]
-        self._nav_is_mission = mode is FlightMode.MISSION
+        self._nav_is_mission = plan is Plan.MISSION
         if self._landed is LandedState.ON_GROUND:
             self._ground_since = self._t
-        if mode is not FlightMode.MISSION:
-            self._nav = Navigator(steps[mode], self._t, est.p_W_m, yaw, p, self._speeds)
+        if plan is not Plan.MISSION:
+            self._nav = Navigator(_steps(plan, takeoff_alt_m, p), self._t, est.p_W_m, yaw, p, self._speeds)
             return
         self._nav = Navigator.for_mission(self._mission, self._origin, self._t, est.p_W_m, yaw, p,
                                           self._speeds, self._current, self._last_seq)
@@ -404,7 +424,8 @@ class Commander:
     def _wants_to_fly(self) -> bool:
         if self._nav is None or self._nav.landing:
             return False
-        return self._mode is FlightMode.TAKEOFF or (self._mode is FlightMode.MISSION and not self._nav.done)
+        plan = _SPEC[self._mode].plan
+        return plan is Plan.TAKEOFF or (plan is Plan.MISSION and not self._nav.done)
 
     def _set_landed(self, state: LandedState, text: str) -> None:
         if state is not self._landed:

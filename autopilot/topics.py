@@ -20,17 +20,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
+from mqshared.flight_modes import MODES
+
 Vec3 = tuple[float, float, float]
 
 
-class FlightMode(str, Enum):
-    """The vehicle's modes. autopilot/link/modes.py maps them to MAVLink encodings."""
-
-    HOLD = "hold"            # hold position (on the ground: idle)
-    TAKEOFF = "takeoff"      # climb to the takeoff altitude, then hold
-    MISSION = "mission"      # fly the uploaded mission
-    LAND = "land"            # descend at the current position and disarm on touchdown
-    RTL = "rtl"              # climb, fly home, land
+# The vehicle's modes, one member per row of the shared mode table (mqshared/flight_modes.py:
+# PX4 mode, plan, arming rules); autopilot/link/modes.py maps them to MAVLink encodings.
+FlightMode = Enum("FlightMode", [(m.name, m.name.lower()) for m in MODES], type=str, module=__name__)
 
 
 class LandedState(str, Enum):

@@ -73,7 +73,7 @@ def build_parser() -> argparse.ArgumentParser:
     s.set_defaults(func=commands.takeoff)
     sub.add_parser("land", help="land where you are").set_defaults(func=commands.land)
     sub.add_parser("rtl", help="return to launch").set_defaults(func=commands.rtl)
-    s = sub.add_parser("mode", help="set a mode: HOLD, MISSION, RTL, LAND, TAKEOFF")
+    s = sub.add_parser("mode", help=f"set a mode: {', '.join(modes.SETTABLE)}")
     s.add_argument("name", type=_mode_name)
     s.set_defaults(func=commands.mode)
 

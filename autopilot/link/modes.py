@@ -1,17 +1,17 @@
-"""The vehicle's flight modes and every MAVLink encoding of them.
+"""The vehicle's flight modes as MAVLink encodes them, derived from the mode table.
 
-Owns: the table mapping each FlightMode (autopilot/topics.py) to
-- HEARTBEAT.custom_mode in PX4's layout (px4_custom_mode.h): main mode in bits
-  16-23, sub mode in bits 24-31, all our modes under main mode AUTO (4). MAVSDK
-  decodes and commands every non-ArduPilot autopilot this way, e.g. it starts a
-  mission with MAV_CMD_DO_SET_MODE(p1 = CUSTOM_MODE_ENABLED [+ SAFETY_ARMED],
-  p2 = 4, p3 = 4) and holds with p3 = 3, returns with p3 = 5;
+Owns: for each row of mqshared/flight_modes.py (one FlightMode each),
+- HEARTBEAT.custom_mode in PX4's layout (px4_custom_mode.h: main mode in bits
+  16-23, sub mode in bits 24-31). MAVSDK commands every non-ArduPilot autopilot
+  so, e.g. it starts a mission with MAV_CMD_DO_SET_MODE(p1 = CUSTOM_MODE_ENABLED
+  [+ SAFETY_ARMED], p2 = 4, p3 = 4);
 - the standard-modes microservice (mavlink-devguide services/standard_modes.md):
-  MAV_STANDARD_MODE per mode, AVAILABLE_MODES, CURRENT_MODE, and decoding
+  MAV_STANDARD_MODE per mode, AVAILABLE_MODES, CURRENT_MODE, decoding
   MAV_CMD_DO_SET_STANDARD_MODE;
 - HEARTBEAT.base_mode flags.
 Decoding refuses unknown modes with the MAV_RESULT the spec asks for and a
-reason; it never changes anything itself (the commander does).
+reason; it never changes anything itself (the commander does, and refuses the
+modes a GCS may not select).
 
 Must not: open sockets, read clocks or print.
 """
@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from typing import Sequence
 
 from autopilot.topics import FlightMode
+from mqshared.flight_modes import MODES as _TABLE, ModeSpec
 from mqshared.mavlink_ids import mavlink
 
 from mqshared import px4_modes as px4
@@ -32,33 +33,35 @@ class ModeEncoding:
     """One flight mode as MAVLink knows it."""
 
     mode: FlightMode
-    px4_main: int
-    px4_sub: int
-    standard_mode: int      # MAV_STANDARD_MODE
-    name: str               # AVAILABLE_MODES.mode_name, shown by ground tools
+    spec: ModeSpec
+    standard_mode: int      # MAV_STANDARD_MODE (NON_STANDARD when the table names none)
 
     @property
     def custom_mode(self) -> int:
-        return px4.encode(self.px4_main, self.px4_sub)
+        return self.spec.custom_mode
+
+    @property
+    def name(self) -> str:
+        """AVAILABLE_MODES.mode_name, shown by ground tools."""
+        return self.spec.name
+
+    @property
+    def properties(self) -> int:
+        """AVAILABLE_MODES.properties (MAV_MODE_PROPERTY flags)."""
+        return 0 if self.spec.gcs_selectable else mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE
 
 
-# Order is the AVAILABLE_MODES index (1-based). POSITION_HOLD is the standard
-# mode closest to our hold (position and altitude held; we have no sticks).
-MODES: tuple[ModeEncoding, ...] = (
-    ModeEncoding(FlightMode.HOLD, px4.MAIN_AUTO, px4.SUB_LOITER,
-                 mavlink.MAV_STANDARD_MODE_POSITION_HOLD, "HOLD"),
-    ModeEncoding(FlightMode.TAKEOFF, px4.MAIN_AUTO, px4.SUB_TAKEOFF,
-                 mavlink.MAV_STANDARD_MODE_TAKEOFF, "TAKEOFF"),
-    ModeEncoding(FlightMode.MISSION, px4.MAIN_AUTO, px4.SUB_MISSION,
-                 mavlink.MAV_STANDARD_MODE_MISSION, "MISSION"),
-    ModeEncoding(FlightMode.LAND, px4.MAIN_AUTO, px4.SUB_LAND,
-                 mavlink.MAV_STANDARD_MODE_LAND, "LAND"),
-    ModeEncoding(FlightMode.RTL, px4.MAIN_AUTO, px4.SUB_RTL,
-                 mavlink.MAV_STANDARD_MODE_SAFE_RECOVERY, "RTL"),
-)
+def _encoding(spec: ModeSpec) -> ModeEncoding:
+    standard = (mavlink.MAV_STANDARD_MODE_NON_STANDARD if spec.standard is None
+                else getattr(mavlink, "MAV_STANDARD_MODE_" + spec.standard))
+    return ModeEncoding(FlightMode[spec.name], spec, standard)
+
+
+# Order is the AVAILABLE_MODES index (1-based), the table's order.
+MODES: tuple[ModeEncoding, ...] = tuple(_encoding(spec) for spec in _TABLE)
 _BY_MODE = {e.mode: e for e in MODES}
-_BY_PX4 = {(e.px4_main, e.px4_sub): e for e in MODES}
-_BY_STANDARD = {e.standard_mode: e for e in MODES}
+_BY_PX4 = {(e.spec.px4_main, e.spec.px4_sub): e for e in MODES}
+_BY_STANDARD = {e.standard_mode: e for e in MODES if e.spec.standard is not None}
 
 
 @dataclass(frozen=True)
@@ -145,7 +148,7 @@ def available_modes_messages(index: int) -> list:
         chosen = [(index, MODES[index - 1])]
     else:
         return []
-    return [mavlink.MAVLink_available_modes_message(n, i, e.standard_mode, e.custom_mode, 0,
+    return [mavlink.MAVLink_available_modes_message(n, i, e.standard_mode, e.custom_mode, e.properties,
                                                     e.name.encode("ascii"))
             for i, e in chosen]
 
