@@ -31,30 +31,15 @@ selectable mode may be chosen, nothing flies; every disarm -> HOLD):
            at the end hold the last point, or land if it ends with LAND/RTL
   LAND     idle, disarm after COM_DISARM_LAND   descend at MPC_LAND_SPEED, disarm on touchdown
   RTL      refused                           climb to RTL_RETURN_ALT, fly home, land
-Arming is refused (DENIED + reason) without HIL sensor data, without a valid
-estimate, in MISSION without a flyable mission, in a mode the table marks not
-armable (LAND, RTL), or in the air
-unless forced. Arming in TAKEOFF or MISSION takes off at once. Disarming in the
-air is refused unless forced (MAVLink's param2 = 21196, passed as ``force``).
-A mission upload is refused while the mission is being flown in the air.
-
-Landed state: ON_GROUND -> TAKEOFF when armed in TAKEOFF/MISSION; TAKEOFF ->
-IN_AIR after climbing LNDMC_TKO_ALT; IN_AIR <-> LANDING while the plan is a
-landing descent; any airborne state -> ON_GROUND when thrust < LNDMC_THR_FRAC x
-hover, |v_z| < LNDMC_Z_VEL_MAX and |v_xy| < LNDMC_XY_VEL_MAX held LNDMC_TRIG_TIME
-(low speed covers "not descending"; |v_xy| only while the estimate is valid). Touchdown makes the rotors idle; in a
-landing plan (LAND, RTL, a mission's LAND) the vehicle disarms COM_DISARM_LAND
-after it.
-
-Failsafes: HIL loss (the wiring says so) ends the flight: disarm and say so, and
-say again when the plant returns that the vehicle is disarmed. GCS loss: no GCS
-message for COM_DL_LOSS_T wall seconds, once a GCS has been seen, armed in the
-air -> NAV_DLL_ACT (0 report only, 1 HOLD, 2 RTL, 3 LAND), once per loss; it
-never replaces LAND, and replaces RTL only with LAND. Position loss: the estimate
-turning invalid while armed in the air (the EKF's horizontal accuracy beyond
-EKF_POS_ACC_MAX, e.g. dead-reckoning without GPS; the complementary filter's GPS
-timeout) -> LAND, once per loss, told as a CRITICAL failsafe; the landing goes on
-if the estimate recovers.
+Composed of pure parts: arming and mode-entry checks (autopilot/commander_arming.py,
+from the mode table), the land detector (commander_landing.py: touchdown makes the
+rotors idle; a landing plan disarms COM_DISARM_LAND after it) and the GCS-loss
+failsafe (commander_failsafe.py: NAV_DLL_ACT once per loss, armed in the air).
+Arming in TAKEOFF or MISSION takes off at once; force (MAVLink's param2 = 21196)
+arms or disarms in the air. A mission upload is refused while it is flown in the air.
+HIL loss (the wiring says so) ends the flight: disarm and say so, and again when the
+plant returns. Position loss (the estimate turning invalid armed in the air) -> LAND
+once per loss, CRITICAL; the landing goes on if the estimate recovers.
 
 Speeds in force: reset to the parameters at arming and by set_params; changed
 by change_speed(). A mission's DO_CHANGE_SPEED items change them for that
@@ -72,10 +57,13 @@ from autopilot.mission.items import MissionItem
 from autopilot.navigation.mavcodes import GLOBAL_ABSOLUTE_FRAMES, GLOBAL_RELATIVE_FRAMES
 from autopilot.navigation import (FlightParams, MissionError, Navigator, Speeds, check_speed,
                                   land_steps, mission_steps, rtl_steps, takeoff_steps)
+from autopilot.commander_arming import SPEC, arm_refusal, disarm_refusal, mode_refusal
+from autopilot.commander_failsafe import GcsWatch, dll_target
+from autopilot.commander_landing import LandDetector
 from autopilot.commander_types import (CommanderOutput, Event, EventKind, MissionState, Outcome, Result,
                                        Severity)
 from autopilot.topics import FlightMode, LandedState, Reference, StateEstimate
-from mqshared.flight_modes import MODES, Plan
+from mqshared.flight_modes import Plan
 from mqshared.geo import GeoOrigin
 
 _ZERO = (0.0, 0.0, 0.0)
@@ -107,18 +95,12 @@ def _provisional_origin(items: Sequence[MissionItem]) -> GeoOrigin:
 
 _TAKEOFF_ALT_RANGE_M = next((f.metadata["min"], f.metadata["max"]) for f in fields(FlightParams)
                             if f.name == "takeoff_alt_m")
-_AIRBORNE = (LandedState.TAKEOFF, LandedState.IN_AIR, LandedState.LANDING)
-# Members read at every step as module constants: an Enum member lookup costs ~80 ns (3.11).
-_ON_GROUND, _TAKEOFF, _IN_AIR, _LANDING = (LandedState.ON_GROUND, LandedState.TAKEOFF,
-                                           LandedState.IN_AIR, LandedState.LANDING)
-_DLL_MODES = {1: FlightMode.HOLD, 2: FlightMode.RTL, 3: FlightMode.LAND}
-_SPEC = {FlightMode[m.name]: m for m in MODES}       # each mode's row of the shared table
-_ARMABLE = [m.name for m in MODES if m.armable and m.gcs_selectable]
-_ARMABLE_TEXT = ", ".join(_ARMABLE[:-1]) + " or " + _ARMABLE[-1] if len(_ARMABLE) > 1 else "".join(_ARMABLE)
+# A member read at every step as a module constant: an Enum member lookup costs ~80 ns (3.11).
+_ON_GROUND = LandedState.ON_GROUND
 
 
 def _flies(mode: FlightMode, plan: Plan) -> bool:
-    return _SPEC[mode].plan is plan
+    return SPEC[mode].plan is plan
 
 
 def _steps(plan: Plan, takeoff_alt_m: float, p: FlightParams) -> tuple:
@@ -134,10 +116,11 @@ class Commander:
     def __init__(self, params: FlightParams, origin: GeoOrigin | None, hover_thrust_n: float):
         if not hover_thrust_n > 0.0:
             raise ValueError(f"hover thrust {hover_thrust_n!r} N must be positive")
-        self._params, self._origin, self._hover_n = params, origin, float(hover_thrust_n)
-        self._land_thrust_n = params.land_max_thrust_frac * self._hover_n
+        self._params, self._origin = params, origin
         self._speeds = Speeds.from_params(params)
-        self._armed, self._mode, self._landed = False, FlightMode.HOLD, LandedState.ON_GROUND
+        self._armed, self._mode = False, FlightMode.HOLD
+        self._land = LandDetector(params, float(hover_thrust_n))
+        self._gcs = GcsWatch()
         self._mission: tuple[MissionItem, ...] = ()
         self._flyable = False
         self._current, self._last_seq = 0, None
@@ -147,17 +130,14 @@ class Commander:
         self._reported = 0
         self._t, self._est = 0.0, None
         self._hil, self._hil_flight_lost = False, False
-        self._gcs_wall: float | None = None
-        self._gcs_lost = self._gcs_acted = False
         self._pos_lost = False
-        self._candidate_since: float | None = None
-        self._ground_since, self._takeoff_alt0 = 0.0, 0.0
+        self._ground_since = 0.0
         self._events: list[Event] = []
 
     # -- state ----------------------------------------------------------------
     armed = property(lambda self: self._armed)
     mode = property(lambda self: self._mode)
-    landed_state = property(lambda self: self._landed)
+    landed_state = property(lambda self: self._land.state)
     mission = property(lambda self: self._mission)
     mission_current = property(lambda self: self._current)
     params = property(lambda self: self._params)
@@ -167,12 +147,12 @@ class Commander:
         self._events.append(Event(kind, text, severity, self._t, seq))
 
     def _in_air(self) -> bool:
-        return self._landed in _AIRBORNE
+        return self._land.in_air
 
     # -- inputs from the wiring -------------------------------------------------
     def set_params(self, params: FlightParams) -> None:
         self._params = params
-        self._land_thrust_n = params.land_max_thrust_frac * self._hover_n
+        self._land.set_params(params)
         self._speeds = Speeds.from_params(params)
 
     def set_origin(self, origin: GeoOrigin) -> None:
@@ -203,31 +183,17 @@ class Commander:
             self._emit(EventKind.STATUS, "HIL link up")
 
     def gcs_message(self, now_wall_s: float) -> None:
-        self._gcs_wall = now_wall_s
-        if self._gcs_lost:
-            self._gcs_lost = self._gcs_acted = False
+        if self._gcs.heard(now_wall_s):
             self._emit(EventKind.FAILSAFE, "GCS link regained", Severity.NOTICE)
 
     # -- commands -------------------------------------------------------------
-    def _mission_needed(self, mode: FlightMode) -> Result | None:
-        if _SPEC[mode].needs_mission and not self._flyable:
-            return _denied("no mission loaded")
-        return None
-
     def arm(self, force: bool = False) -> Result:
         if self._armed:
             return _OK
-        if not self._hil:
-            return _denied("no sensor data: HIL link down")
-        if self._est is None or not self._est.valid:
-            return _denied("estimator not ready")
-        refusal = self._mission_needed(self._mode)
+        refusal = arm_refusal(self._mode, hil=self._hil, estimate_valid=self._est is not None and self._est.valid,
+                              flyable=self._flyable, in_air=self._in_air(), force=force)
         if refusal is not None:
-            return refusal
-        if not _SPEC[self._mode].armable:
-            return _denied(f"cannot arm in {self._mode.name}: select {_ARMABLE_TEXT}")
-        if self._in_air() and not force:
-            return _denied("not on the ground: arming in the air needs force")
+            return _denied(refusal)
         self._armed = True
         self._speeds = Speeds.from_params(self._params)
         if _flies(self._mode, Plan.MISSION):
@@ -240,8 +206,9 @@ class Commander:
     def disarm(self, force: bool = False) -> Result:
         if not self._armed:
             return _OK
-        if self._in_air() and not force:
-            return _denied("in the air: disarm refused unless forced")
+        refusal = disarm_refusal(in_air=self._in_air(), force=force)
+        if refusal is not None:
+            return _denied(refusal)
         self._disarm("forced in the air" if self._in_air() else "by command",
                      Severity.WARNING if self._in_air() else Severity.INFO)
         return _OK
@@ -257,13 +224,9 @@ class Commander:
             return _denied(f"unknown mode {mode!r}")
         if mode is self._mode:
             return _OK
-        if not _SPEC[mode].gcs_selectable:
-            return _denied(f"mode {mode.name} is not selectable by command")
-        refusal = self._mission_needed(mode)
+        refusal = mode_refusal(mode, flyable=self._flyable, armed=self._armed, in_air=self._in_air())
         if refusal is not None:
-            return refusal
-        if self._armed and _SPEC[mode].airborne_only and not self._in_air():
-            return _denied(f"on the ground: {mode.name} refused")
+            return _denied(refusal)
         self._set_mode(mode, "by command")
         if _flies(mode, Plan.MISSION):
             self._restart_if_complete()
@@ -379,10 +342,10 @@ class Commander:
 
     def _plan(self, mode: FlightMode, takeoff_alt_m: float) -> None:
         est, p = self._est, self._params
-        plan = _SPEC[mode].plan
+        plan = SPEC[mode].plan
         yaw = self._nav.reference(self._t).yaw_rad if self._nav is not None else est.euler_rad[2]
         self._nav_is_mission = plan is Plan.MISSION
-        if self._landed is LandedState.ON_GROUND:
+        if self._land.state is _ON_GROUND:
             self._ground_since = self._t
         if plan is not Plan.MISSION:
             self._nav = Navigator(_steps(plan, takeoff_alt_m, p), self._t, est.p_W_m, yaw, p, self._speeds)
@@ -399,8 +362,7 @@ class Commander:
                now_wall_s: float) -> CommanderOutput:
         self._t, self._est = t_s, estimate
         self._detect_landing(estimate, thrust_n if self._armed else 0.0)
-        if self._gcs_wall is not None:
-            self._gcs_failsafe(now_wall_s)
+        self._gcs_failsafe(now_wall_s)
         if not estimate.valid:
             self._position_failsafe()
         elif self._pos_lost:
@@ -412,73 +374,39 @@ class Commander:
             if self._nav_is_mission:
                 self._mission_progress()
             self._auto_disarm()
-        idle = self._armed and self._landed is _ON_GROUND
+        landed = self._land.state
+        idle = self._armed and landed is _ON_GROUND
         if not self._armed or idle:
             ref = Reference(round(t_s * 1e6), estimate.p_W_m, _ZERO, _ZERO, estimate.euler_rad[2])
         events = ()
         if self._events:
             events, self._events = tuple(self._events), []
-        return CommanderOutput(ref, self._armed, idle, self._mode, self._landed, self._current,
+        return CommanderOutput(ref, self._armed, idle, self._mode, landed, self._current,
                                len(self._mission), self._mission_state, events)
 
     def _wants_to_fly(self) -> bool:
         if self._nav is None or self._nav.landing:
             return False
-        plan = _SPEC[self._mode].plan
+        plan = SPEC[self._mode].plan
         return plan is Plan.TAKEOFF or (plan is Plan.MISSION and not self._nav.done)
 
-    def _set_landed(self, state: LandedState, text: str) -> None:
-        if state is not self._landed:
-            self._landed, self._candidate_since = state, None
-            if state is LandedState.ON_GROUND:
-                self._ground_since = self._t
-            self._emit(EventKind.LANDED_STATE, text)
-
     def _detect_landing(self, est: StateEstimate, thrust_n: float) -> None:
-        p, v = self._params, est.v_W_m_s
-        # An invalid estimate's horizontal speed means nothing (dead-reckoning drift): then
-        # thrust and vertical speed decide alone.
-        candidate = (thrust_n < self._land_thrust_n and abs(v[2]) < p.land_max_vz_m_s
-                     and (not est.valid or math.hypot(v[0], v[1]) < p.land_max_vxy_m_s))
-        if not candidate:
-            self._candidate_since = None
-        elif self._candidate_since is None:
-            self._candidate_since = self._t
-        landed = candidate and self._t - self._candidate_since >= p.land_trigger_time_s
-        alt_m = -est.p_W_m[2]
-        state = self._landed
-        if state is _ON_GROUND:
-            if self._armed and self._wants_to_fly():
-                self._takeoff_alt0 = alt_m
-                self._set_landed(LandedState.TAKEOFF, "Taking off")
-        elif state is _TAKEOFF and self._armed:
-            if alt_m - self._takeoff_alt0 > p.takeoff_clear_alt_m:
-                self._set_landed(LandedState.IN_AIR, "Takeoff complete: in the air")
-            elif landed and not self._wants_to_fly():
-                self._set_landed(LandedState.ON_GROUND, "Takeoff abandoned: on the ground")
-        elif landed:
-            self._set_landed(LandedState.ON_GROUND, "Touchdown: on the ground")
-        elif self._armed:
-            descending = self._nav is not None and self._nav.landing
-            target = _LANDING if descending else _IN_AIR
-            if target is not state:
-                self._set_landed(target, "Landing" if descending else "In the air")
+        descending = self._nav is not None and self._nav.landing
+        change = self._land.update(self._t, est, thrust_n, self._armed, self._wants_to_fly(), descending)
+        if change is not None:
+            if change[0] is _ON_GROUND:
+                self._ground_since = self._t
+            self._emit(EventKind.LANDED_STATE, change[1])
 
     def _gcs_failsafe(self, now_wall_s: float) -> None:
         p = self._params
-        if self._gcs_wall is None or now_wall_s - self._gcs_wall <= p.gcs_loss_timeout_s:
-            return
-        if not self._gcs_lost:
-            self._gcs_lost = True
+        if self._gcs.update(now_wall_s, p.gcs_loss_timeout_s):
             self._emit(EventKind.FAILSAFE, f"GCS link lost for {p.gcs_loss_timeout_s:g} s",
                        Severity.WARNING)
-        if self._gcs_acted or not (self._armed and self._in_air()):
+        if not (self._gcs.lost and self._armed and self._in_air()) or not self._gcs.take_action():
             return
-        self._gcs_acted = True
-        target = _DLL_MODES.get(p.gcs_loss_action)
-        if target is None or self._mode is FlightMode.LAND or target is self._mode:
-            return
-        if self._mode is FlightMode.RTL and target is not FlightMode.LAND:
+        target = dll_target(p.gcs_loss_action, self._mode)
+        if target is None:
             return
         self._set_mode(target, "GCS lost failsafe")
         self._emit(EventKind.FAILSAFE, f"GCS lost: failsafe {target.name}", Severity.CRITICAL)
@@ -510,6 +438,6 @@ class Commander:
             self._emit(EventKind.MISSION_DONE, "Mission complete")
 
     def _auto_disarm(self) -> None:
-        if (self._landed is _ON_GROUND and self._nav.landing
+        if (self._land.state is _ON_GROUND and self._nav.landing
                 and self._t - self._ground_since >= self._params.disarm_after_land_s):
             self._disarm("landed", Severity.INFO)
