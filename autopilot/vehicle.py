@@ -10,10 +10,12 @@ that come back on the link they are meant for (``Outbox.hil`` to the sim,
 One HIL datagram from the sim (lockstep, DESIGN 3) carries HIL_SENSOR, maybe
 HIL_GPS, HIL_STATE_QUATERNION and the sim's messages. Per datagram:
   1. GPS and ground truth go to the estimator (and truth, decimated, to the ground);
-  2. HIL_SENSOR sets the vehicle's clock (sim time) and runs the step:
-     estimator -> commander (reference) -> controller (U1..U4) -> allocator ->
+  2. HIL_SENSOR sets the vehicle's clock (sim time) and runs the pure pipeline
+     (autopilot/pipeline.py): estimator -> fault estimator/manager -> commander
+     -> controller -> allocator, one StepRecord; its rotor commands go out as
      HIL_ACTUATOR_CONTROLS with the sensor's time_usec, sent first;
-  3. then events, telemetry due at this sim time, and routed messages.
+  3. then the record's events and streams (autopilot/link/step_telemetry.py),
+     telemetry due at this sim time, and routed messages.
 A resent HIL_SENSOR (same time_usec: the sim timed out waiting) is answered with
 the same command without a second step; sim time going back (the sim restarted)
 resets the estimator and ends any flight, as a lost plant does. The controller
@@ -36,7 +38,7 @@ from dataclasses import dataclass, field
 
 from autopilot.allocation import Allocator
 from autopilot.commander import Commander, EventKind
-from autopilot.commander_types import MissionState, Severity
+from autopilot.commander_types import Severity
 from autopilot.control import make_controller
 from autopilot.estimation import make_estimator
 from autopilot.fault_manager import FaultManager
@@ -48,26 +50,22 @@ from autopilot.link.missions import MissionServer, item_reached_message
 from autopilot.link.router import Router
 from autopilot.link.services import GcsServices
 from autopilot.link.snapshot import VehicleSnapshot
+from autopilot.link.step_telemetry import MISSION_STATE, SEVERITY, allocation_messages, control_messages
+from autopilot.pipeline import ZERO6, ControlPipeline, StepRecord
 from autopilot.settings import VehicleSettings
 from autopilot.link.fdi_telemetry import effectiveness_messages
-from autopilot.topics import FlightMode, LandedState, MotorCommand
+from autopilot.topics import FlightMode, MotorCommand
 from autopilot.tuning import vehicle_params
 from mqshared.hil_codec import Framer
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.udp_link import parse_datagram
 
-_IDLE_NORMALIZED = 0.1          # rotor command armed on the ground (spin, no lift), W/W_max
 _HIL_TIMEOUT_S = 1.0            # wall time without HIL_SENSOR -> the plant is lost
 _SIM_HEARTBEAT_S = 1.0          # wall-time HEARTBEAT period to the sim (it starts on one)
 _SIM_CALL_S = 0.05              # ... while no sensor data comes (the sim may be starting)
 _GCS_STATUS_FLOOR_S = 1.5       # longest wall-time gap between HEARTBEATs to the ground
 _U_INTERVAL_US = 20_000         # NAMED_VALUE_FLOAT U1..U4 (Fig. 9) at 50 Hz sim time
-_U_NAMES = (b"U1", b"U2", b"U3", b"U4")
-_EFF_INTERVAL_US = 100_000      # NAMED_VALUE_FLOAT MOT1_EFF..MOT6_EFF at 10 Hz sim time
-_FDI_MIN_ALT_M = 0.5            # the estimator learns only this high above home (ground effect, contact)
-# MISSION_CURRENT.mission_state of each MissionState, looked up once (needed every step)
-_MISSION_STATE = {st: getattr(mavlink, "MISSION_STATE_" + st.name) for st in MissionState}
-_ZERO6 = (0.0,) * 6
+_EFF_INTERVAL_US = 100_000      # MOT1_EFF..MOT6_EFF, the allocation's streams at 10 Hz sim time
 
 
 @dataclass
@@ -87,22 +85,18 @@ class Vehicle:
         self.allocator = Allocator(s.airframe)
         self.estimator = make_estimator(s.estimator, s.estimator_config)
         self._uses_truth = s.estimator == "truth"     # the EKF ignores ground truth: skip decoding it
-        # The EKF's resets and detections (STATUSTEXT) and health (ESTIMATOR_STATUS); others have none.
-        self._estimator_events = getattr(self.estimator, "events", None)
+        # The EKF's health (ESTIMATOR_STATUS); other estimators have none.
         self._estimator_health = getattr(self.estimator, "health", None)
         self.commander = Commander(s.flight, None, s.airframe.mass_kg * s.airframe.gravity_m_s2)
         # Active FTC (issue 10): the fault manager picks the gain set and the allocation's
         # effectiveness; without --ftc it only estimates and reports.
         self.fault_manager = FaultManager(s.airframe, 1.0 / s.rate_hz, active=s.ftc)
-        self._gain_sets = {"fault": s.gains, "healthy": s.healthy_gains or s.gains}
-        self._gain_set = "healthy"
         if s.ftc and s.healthy_gains is not None:
             self.controller.set_gains(s.healthy_gains)
-        self._w_max = tuple(s.airframe.rotors.speed_max_rad_s)
-        # Saturation feedback (PX4 setSaturationStatus) with --ftc, to the controllers that adapt.
-        self._set_saturation = getattr(self.controller, "set_saturation", None) if s.ftc else None
+        self.pipeline = ControlPipeline(
+            self.estimator, self.commander, self.fault_manager, self.controller, self.allocator,
+            s.airframe.rotors.speed_max_rad_s, {"fault": s.gains, "healthy": s.healthy_gains or s.gains}, s.ftc)
         self._next_eff_us = 0
-        self._fdi = None
         self.params = vehicle_params(self.controller, self.commander, self.estimator)
         missions = MissionServer(SYSTEM_ID, AUTOPILOT_COMPONENT, validator=self._validate_mission,
                                  on_change=self._mission_changed, on_set_current=self._set_current)
@@ -132,15 +126,17 @@ class Vehicle:
         self._last_gcs_heartbeat_wall = -1e9
         self._gps = None
         self._hil_connected = False
-        self._origin_known = False
-        self._flying = False
-        self._wrench = None
-        self._motors = _ZERO6
+        self._record: StepRecord | None = None       # the last control step's
+        self._motors = ZERO6                         # the rotor commands sent
         self._estimate = None
-        self._out = None
         self._next_u_us = 0
         self._autostart_pending = s.autostart_at_s is not None
         self._autostart_refused = False
+
+    @property
+    def last_step(self) -> StepRecord | None:
+        """The last control step's record (None before the first, and after a sim restart)."""
+        return self._record
 
     @property
     def sim_time_s(self) -> float:
@@ -189,18 +185,12 @@ class Vehicle:
         if self._last_sensor_us is not None and time_usec < self._last_sensor_us:
             self._sim_restarted(time_usec, box)
         self._last_sensor_us = time_usec
-        est = self.estimator
         sample = sensor_sample(f)
-        est.on_sensor(sample)
-        if self._estimator_events is not None:
-            for text in self._estimator_events():
-                for m in self.services.text(text, mavlink.MAV_SEVERITY_WARNING):
-                    box.gcs.append(self._gcs(m))
-                box.log.append(text)
-        if not self._origin_known and est.origin is not None:
-            self._origin_known = True
-            self.commander.set_origin(est.origin)
-        estimate = est.estimate()
+        for text in self.pipeline.sense(sample):
+            for m in self.services.text(text, mavlink.MAV_SEVERITY_WARNING):
+                box.gcs.append(self._gcs(m))
+            box.log.append(text)
+        estimate = self.estimator.estimate()
         if estimate is not None and time_usec >= self._next_control_us:
             # On a grid of sim time, so the rate holds whatever the sensor period; the
             # controller integrates over the time that really passed since its last step.
@@ -208,59 +198,18 @@ class Vehicle:
             self._next_control_us += ((time_usec - self._next_control_us) // period + 1) * period
             last, self._last_control_us = self._last_control_us, time_usec
             self._estimate = estimate
-            self._control(time_usec, (time_usec - last) * 1e-6 if last is not None else period * 1e-6,
-                          estimate, now_wall_s, sample)
-        armed = self._out is not None and self._out.armed
+            self._autostart(time_usec * 1e-6)
+            dt_s = (time_usec - last) * 1e-6 if last is not None else period * 1e-6
+            self._record = self.pipeline.step(time_usec, dt_s, sample, estimate, now_wall_s)
+            self._motors = self._record.motors
+        armed = self._record is not None and self._record.commander.armed
         self._last_answer = self._actuators.encode(MotorCommand(time_usec, self._motors, armed))
         answer(self._last_answer)
         # The sim steps on that answer; the controller's learning for the next step
         # (AT2FBC's adaptive laws) runs meanwhile instead of before it.
         self.controller.adapt()
-        if self._out is not None:
+        if self._record is not None:
             self._after_step(time_usec, box, now_wall_s)
-
-    def _control(self, time_usec: int, dt_s: float, estimate, now_wall_s: float, sample) -> None:
-        t_s = time_usec * 1e-6
-        self._autostart(t_s)
-        self._fault_step(time_usec, sample)
-        thrust = self._wrench.thrust_n if self._flying and self._wrench is not None else 0.0
-        out = self.commander.update(t_s, estimate, thrust, now_wall_s)
-        self._out = out
-        flying = out.armed and not out.idle
-        if flying:
-            if not self._flying:
-                self.controller.reset()
-            self._wrench = self.controller.update(t_s, dt_s, estimate, out.reference)
-            alloc = self.allocator.allocate(self._wrench)
-            self._motors = alloc.normalized
-            if self._set_saturation is not None:
-                self._set_saturation(alloc.unallocated)
-        else:
-            self._wrench = None
-            self._motors = (_IDLE_NORMALIZED,) * 6 if out.armed else _ZERO6
-        self._flying = flying
-        self.fault_manager.command(tuple(n * w for n, w in zip(self._motors, self._w_max)))
-
-    def _fault_step(self, time_usec: int, sample) -> None:
-        """The FDI step on this period's IMU sample (before the commander, so its texts and a
-        landing it asks for act in this step), and what the fault manager decided."""
-        c = self.commander
-        est = self._estimate
-        airborne = (c.armed and c.landed_state in (LandedState.IN_AIR, LandedState.LANDING)
-                    and est is not None and -est.p_W_m[2] > _FDI_MIN_ALT_M)
-        fdi = self.fault_manager.step(time_usec, sample.gyro_B_rad_s, sample.accel_B_m_s2, airborne)
-        self._fdi = fdi
-        for severity, text in fdi.texts:
-            c.note(text, severity)
-        if fdi.land:
-            result = c.land()
-            if not result.ok:
-                c.note(f"FTC: landing refused: {result.reason}", Severity.CRITICAL)
-        if self.settings.ftc:
-            if fdi.gain_set != self._gain_set:
-                self._gain_set = fdi.gain_set
-                self.controller.set_gains(self._gain_sets[fdi.gain_set])
-            self.allocator.set_effectiveness(fdi.effectiveness)
 
     def _autostart(self, t_s: float) -> None:
         """Scenario runs: arm and start the stored mission at an exact sim time."""
@@ -287,51 +236,46 @@ class Vehicle:
             c.set_hil_connected(False)
             c.set_hil_connected(True)
         c.note("Sim restarted: estimator reset")
-        self.estimator.reset()
-        self.fault_manager.reset()
-        self._fdi = None
+        self.pipeline.reset()
         self._next_eff_us = 0
-        if self._gain_set != "healthy":
-            self._gain_set = "healthy"
-            self.controller.set_gains(self._gain_sets["healthy"])
-        self.allocator.set_effectiveness((1.0,) * 6)
-        self._origin_known = False
-        self._out, self._estimate, self._motors, self._flying, self._wrench = None, None, _ZERO6, False, None
+        self._record, self._estimate, self._motors = None, None, ZERO6
         self._next_control_us = self._next_u_us = 0
         self._last_control_us = None
         self.services.telemetry.scheduler.next_due_us = 0    # streams restart on the new clock
 
     def _after_step(self, time_usec: int, box: Outbox, now_wall_s: float) -> None:
-        out = self._out
-        services = self.services
-        missions = services.missions
+        rec = self._record
+        out, services = rec.commander, self.services
         for ev in out.events:
             if ev.kind is EventKind.ITEM_REACHED and ev.seq is not None:
                 box.gcs.append(self._gcs(item_reached_message(ev.seq)))
-            if ev.kind is not EventKind.MISSION_CURRENT or ev.severity.name != "DEBUG":
-                for m in services.text(ev.text, getattr(mavlink, "MAV_SEVERITY_" + ev.severity.name)):
-                    box.gcs.append(self._gcs(m))
+            if ev.kind is not EventKind.MISSION_CURRENT or ev.severity is not Severity.DEBUG:
+                box.gcs.extend(self._gcs(m) for m in services.text(ev.text, SEVERITY[ev.severity]))
                 box.log.append(ev.text)
-        missions.current_seq = out.mission_current
-        missions.mission_state = _MISSION_STATE[out.mission_state]
+        services.missions.current_seq = out.mission_current
+        services.missions.mission_state = MISSION_STATE[out.mission_state]
         if time_usec >= services.telemetry.scheduler.next_due_us:
             for m in services.tick(self._snapshot(time_usec)):
                 if m.get_msgId() == mavlink.MAVLINK_MSG_ID_HEARTBEAT:
                     self._last_gcs_heartbeat_wall = now_wall_s
                 box.gcs.append(self._gcs(m))
-        if self._fdi is not None and time_usec >= self._next_eff_us:
+        self._streams(rec, time_usec, box)
+
+    def _streams(self, rec: StepRecord, time_usec: int, box: Outbox) -> None:
+        """The record's NAMED_VALUE streams: MOTn_EFF and the allocation's at 10 Hz, U1..U4 at 50 Hz."""
+        ms = time_usec // 1000
+        if time_usec >= self._next_eff_us:
             self._next_eff_us = time_usec + _EFF_INTERVAL_US
-            box.gcs.extend(self._gcs(m) for m in effectiveness_messages(time_usec // 1000, self._fdi.estimate.k))
-        if self._wrench is not None and time_usec >= self._next_u_us:
+            box.gcs.extend(self._gcs(m) for m in effectiveness_messages(ms, rec.fault.estimate.k))
+            if rec.allocation is not None:
+                box.gcs.extend(self._gcs(m) for m in allocation_messages(ms, rec.allocation))
+        if rec.wrench is not None and time_usec >= self._next_u_us:
             self._next_u_us = time_usec + _U_INTERVAL_US
-            w = self._wrench
-            ms = time_usec // 1000
-            for name, value in zip(_U_NAMES, (w.thrust_n, w.roll_nm, w.pitch_nm, w.yaw_nm)):
-                box.gcs.append(self._gcs(mavlink.MAVLink_named_value_float_message(ms, name, value)))
+            box.gcs.extend(self._gcs(m) for m in control_messages(ms, rec.wrench))
 
     def _snapshot(self, time_usec: int) -> VehicleSnapshot:
-        out, est = self._out, self._estimate
-        ref = out.reference
+        rec, est = self._record, self._estimate
+        out, ref, wrench = rec.commander, rec.commander.reference, rec.wrench
         origin = self.estimator.origin
         return VehicleSnapshot(
             time_usec=time_usec, mode=out.mode, armed=out.armed,
@@ -343,17 +287,17 @@ class Vehicle:
             origin=origin, home_p_W_m=(0.0, 0.0, 0.0) if origin is not None else None,
             reference=ref if out.armed else None,
             att_ref_euler_rad=self._attitude_reference(ref.yaw_rad) if out.armed else None,
-            thrust_ref_norm=(self._wrench.thrust_n / self._thrust_max_n) if self._wrench is not None else None,
+            thrust_ref_norm=(wrench.thrust_n / self._thrust_max_n) if wrench is not None else None,
             motors_normalized=self._motors, mission_seq=out.mission_current,
             mission_total=out.mission_total,
-            mission_state=_MISSION_STATE[out.mission_state],
-            motors_ok=self._fdi is None or self._fdi.motors_ok)
+            mission_state=MISSION_STATE[out.mission_state],
+            motors_ok=rec.fault.motors_ok)
 
     def _attitude_reference(self, yaw_rad: float) -> tuple[float, float, float]:
         """The controller's roll/pitch setpoint where it has one (the cascaded baselines report
         phi_d/theta_d); AT2FBC's is zero by design (Eq. 27: phi* = theta* = 0). Runs with
         every snapshot, so diagnostics() (AT2FBC's costs ~10 us) is only asked where it has one."""
-        if self._wrench is None or not self.controller.tilt_setpoint:
+        if self._record.wrench is None or not self.controller.tilt_setpoint:
             return 0.0, 0.0, yaw_rad
         d = self.controller.diagnostics()
         return d.get("phi_d", 0.0), d.get("theta_d", 0.0), yaw_rad
@@ -401,12 +345,14 @@ class Vehicle:
     def _lose_hil(self, now_wall_s: float, box: Outbox) -> None:
         """No HIL_SENSOR for _HIL_TIMEOUT_S of wall time: the plant is gone (DESIGN 4 failsafe)."""
         self._set_hil(False, box)
-        self._motors, self._flying, self._wrench = _ZERO6, False, None
+        self._motors = ZERO6
+        self.pipeline.stop()
         if self._estimate is None:         # the commander has not run yet: tell the ground ourselves
             texts = [(box.log[-1], mavlink.MAV_SEVERITY_WARNING)]
         else:                               # its events say whether a flight was lost
-            self._out = self.commander.update(self._last_sensor_us * 1e-6, self._estimate, 0.0, now_wall_s)
-            texts = [(ev.text, getattr(mavlink, "MAV_SEVERITY_" + ev.severity.name)) for ev in self._out.events]
+            out = self.commander.update(self._last_sensor_us * 1e-6, self._estimate, 0.0, now_wall_s)
+            self._record = self._record._replace(commander=out, wrench=None, allocation=None, motors=ZERO6)
+            texts = [(ev.text, SEVERITY[ev.severity]) for ev in out.events]
             box.log.extend(text for text, _ in texts)
         for text, severity in texts:
             box.gcs.extend(self._gcs(m) for m in self.services.text(text, severity))
@@ -419,7 +365,7 @@ class Vehicle:
         return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=c.mode, armed=c.armed,
                                landed_state=c.landed_state, hil_connected=hil,
                                gps_fix=hil and self.estimator.origin is not None, estimator_ok=ok,
-                               prearm_ok=ok, motors_ok=self._fdi is None or self._fdi.motors_ok)
+                               prearm_ok=ok, motors_ok=self._record is None or self._record.fault.motors_ok)
 
     # -- missions -------------------------------------------------------------
     def _validate_mission(self, items):

@@ -79,7 +79,8 @@ def fly(job: Job) -> dict:
         truth, t = sim.plant.truth(), sim.time_usec * 1e-6      # what this period's HIL_SENSOR carries
         box = pair.step(0.0)
         texts += [line for line in box.log if line.startswith(("Motor", "FTC"))]
-        out, fdi = vehicle._out, vehicle._fdi
+        rec = vehicle.last_step
+        out, fdi = (rec.commander, rec.fault) if rec is not None else (None, None)
         if t >= START_S - 1e-9 and out is not None and out.armed:
             ref = out.reference
             rows.append((t, *np.subtract(truth.p_W_m, ref.p_W_m), *truth.euler_rad[:2],
@@ -100,7 +101,7 @@ def fly(job: Job) -> dict:
     return {"job": job, "iae": iae, "crashed": sim.plant.crashed, "crash": sim.plant.crash_reason,
             "tilt_max_deg": math.degrees(tilt_max), "on_ground": sim.plant.truth().on_ground,
             "fdi": fdi_figures(job, e, decisions), "decisions": decisions, "texts": texts,
-            "completed": vehicle._out.mission_current + 1 >= vehicle._out.mission_total}
+            "completed": out.mission_current + 1 >= out.mission_total}
 
 
 def fdi_figures(job: Job, e: np.ndarray, decisions) -> dict:

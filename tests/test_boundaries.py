@@ -11,7 +11,7 @@ PURE = (
     "autopilot/control", "autopilot/allocation", "autopilot/estimation",
     "autopilot/navigation", "autopilot/mission", "autopilot/topics.py", "autopilot/commander.py",
     "autopilot/commander_types.py", "autopilot/commander_arming.py", "autopilot/commander_failsafe.py",
-    "autopilot/commander_landing.py", "autopilot/tuning.py", "mqshared/px4_modes.py", "mqshared/flight_modes.py",
+    "autopilot/commander_landing.py", "autopilot/pipeline.py", "autopilot/tuning.py", "mqshared/px4_modes.py", "mqshared/flight_modes.py",
     "mqshared/strict_yaml.py", "mqshared/params.py", "mqshared/airframe.py", "mqshared/mission_item.py",
     "mqshared/rotations.py", "mqshared/geo.py", "mqshared/names.py", "mqshared/metrics.py", "sim/simulation.py",
     "sim/config.py", "autopilot/fdi", "autopilot/fault_manager.py", "sim/physics/wind.py",

@@ -1,0 +1,121 @@
+"""The vehicle's control step as a pure pipeline, returning one record per step.
+
+Owns: the order of work in a control period - estimator -> fault estimator and
+fault manager (autopilot/fault_manager.py) -> commander -> controller -> allocator
+- and what flows between them (gain set, effectiveness, saturation feedback, the
+rotor commands the fault estimator is told). Sim time in integer microseconds,
+rotor commands normalized W/W_max. The wiring (autopilot/vehicle.py) turns a
+StepRecord into bytes (autopilot/link/step_telemetry.py).
+
+Must not: import pymavlink, sockets or clocks, or print.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+from autopilot.allocation import Allocation, Allocator
+from autopilot.commander import Commander
+from autopilot.commander_types import CommanderOutput, Severity
+from autopilot.fault_manager import FaultManager, FaultStatus
+from autopilot.topics import LandedState, SensorSample, StateEstimate, Wrench
+
+IDLE_NORMALIZED = 0.1           # rotor command armed on the ground (spin, no lift), W/W_max
+ZERO6 = (0.0,) * 6
+_FDI_MIN_ALT_M = 0.5            # the estimator learns only this high above home (ground effect, contact)
+_FDI_AIRBORNE = (LandedState.IN_AIR, LandedState.LANDING)
+
+
+class StepRecord(NamedTuple):
+    """What one control step decided (immutable; built every step, hence a NamedTuple)."""
+
+    time_usec: int
+    commander: CommanderOutput
+    fault: FaultStatus
+    wrench: Wrench | None             # the controller's output; None when not flying
+    allocation: Allocation | None     # its allocation (unallocated, saturated); None when not flying
+    motors: tuple[float, ...]         # the rotor commands to send, W/W_max
+
+
+class ControlPipeline:
+    """One control step at a time: step() -> StepRecord. ``gain_sets`` maps the fault
+    manager's gain-set names to the controller's gains; ``ftc`` lets its decisions act."""
+
+    def __init__(self, estimator, commander: Commander, fault_manager: FaultManager, controller,
+                 allocator: Allocator, w_max_rad_s, gain_sets: dict, ftc: bool):
+        self.estimator, self.commander, self.fault_manager = estimator, commander, fault_manager
+        self.controller, self.allocator = controller, allocator
+        # The EKF's resets and detections (texts); other estimators have none.
+        self._estimator_events = getattr(estimator, "events", None)
+        self._origin_known = False
+        self._w_max = tuple(w_max_rad_s)
+        self._gain_sets, self._gain_set, self._ftc = gain_sets, "healthy", ftc
+        # Saturation feedback (PX4 setSaturationStatus) with --ftc, to the controllers that adapt.
+        self._set_saturation = getattr(controller, "set_saturation", None) if ftc else None
+        self._flying, self._wrench = False, None
+
+    def sense(self, sample: SensorSample) -> tuple[str, ...]:
+        """The estimator's step on each sensor sample; returns its texts (WARNING)."""
+        est = self.estimator
+        est.on_sensor(sample)
+        texts = tuple(self._estimator_events()) if self._estimator_events is not None else ()
+        if not self._origin_known and est.origin is not None:
+            self._origin_known = True
+            self.commander.set_origin(est.origin)
+        return texts
+
+    def step(self, time_usec: int, dt_s: float, sample: SensorSample, estimate: StateEstimate,
+             now_wall_s: float) -> StepRecord:
+        t_s = time_usec * 1e-6
+        fault = self._fault_step(time_usec, sample, estimate)
+        thrust = self._wrench.thrust_n if self._flying and self._wrench is not None else 0.0
+        out = self.commander.update(t_s, estimate, thrust, now_wall_s)
+        flying, alloc = out.armed and not out.idle, None
+        if flying:
+            if not self._flying:
+                self.controller.reset()
+            self._wrench = self.controller.update(t_s, dt_s, estimate, out.reference)
+            alloc = self.allocator.allocate(self._wrench)
+            motors = alloc.normalized
+            if self._set_saturation is not None:
+                self._set_saturation(alloc.unallocated)
+        else:
+            self._wrench = None
+            motors = (IDLE_NORMALIZED,) * 6 if out.armed else ZERO6
+        self._flying = flying
+        self.fault_manager.command(tuple(n * w for n, w in zip(motors, self._w_max)))
+        return StepRecord(time_usec, out, fault, self._wrench, alloc, motors)
+
+    def _fault_step(self, time_usec: int, sample: SensorSample, estimate: StateEstimate) -> FaultStatus:
+        """The FDI step on this period's IMU sample (before the commander, so its texts and a
+        landing it asks for act in this step), and what the fault manager decided."""
+        c = self.commander
+        airborne = c.armed and c.landed_state in _FDI_AIRBORNE and -estimate.p_W_m[2] > _FDI_MIN_ALT_M
+        fdi = self.fault_manager.step(time_usec, sample.gyro_B_rad_s, sample.accel_B_m_s2, airborne)
+        for severity, text in fdi.texts:
+            c.note(text, severity)
+        if fdi.land:
+            result = c.land()
+            if not result.ok:
+                c.note(f"FTC: landing refused: {result.reason}", Severity.CRITICAL)
+        if self._ftc:
+            self._use_gains(fdi.gain_set)
+            self.allocator.set_effectiveness(fdi.effectiveness)
+        return fdi
+
+    def _use_gains(self, name: str) -> None:
+        if name != self._gain_set:
+            self._gain_set = name
+            self.controller.set_gains(self._gain_sets[name])
+
+    def stop(self) -> None:
+        """The plant is gone: nothing flies until the commander says so again."""
+        self._flying, self._wrench = False, None
+
+    def reset(self) -> None:
+        """A new plant (the sim restarted): the estimates start again, the gains healthy."""
+        self.estimator.reset()
+        self._origin_known = False
+        self.fault_manager.reset()
+        self._use_gains("healthy")
+        self.allocator.set_effectiveness((1.0,) * 6)
+        self.stop()
