@@ -70,6 +70,28 @@ class Airframe:
     rotors: Rotors
 
 
+@dataclass(frozen=True, slots=True)
+class RotorSpec:
+    """One row of the airframe's rotor table (FRD body, SI): where rotor i sits, how it
+    turns and what it gives. It pushes K_t W^2 along -z_B from ``position_B_m``."""
+
+    position_B_m: tuple[float, float, float]
+    reaction_sign: float            # reaction torque about +z_B per K_d W^2 (YAW_SIGN)
+    spin_sign: float                # angular momentum along +z_B per JH W (rotors.spin_sign)
+    thrust_coeff_n_s2: float
+    drag_torque_coeff_n_m_s2: float
+    speed_max_rad_s: float
+
+
+def rotor_table(airframe: Airframe) -> tuple[RotorSpec, ...]:
+    """The rotor table of ``airframe``, motor i at index i-1: the layout of DESIGN 2
+    (ROTOR_XY_UNIT times arm_length_m, YAW_SIGN) with the file's per-rotor coefficients."""
+    r, l_m = airframe.rotors, airframe.arm_length_m
+    return tuple(RotorSpec((ux * l_m, uy * l_m, 0.0), YAW_SIGN[i], r.spin_sign[i], r.thrust_coeff_n_s2[i],
+                           r.drag_torque_coeff_n_m_s2[i], r.speed_max_rad_s[i])
+                 for i, (ux, uy) in enumerate(ROTOR_XY_UNIT))
+
+
 def load_airframe(path: str | Path) -> Airframe:
     """Load an airframe file strictly (unknown or missing keys raise ConfigError)."""
     return load_file(path, Airframe)

@@ -27,7 +27,7 @@ from mqshared.airframe import load_airframe
 from mqshared.metrics import integrate_abs, wrap_angle
 from mqshared.names import AXES, TASK1_FAULTS  # noqa: F401  (bench/ and tests take them from here too)
 from mqshared.rotations import euler_from_quat, euler_rates_from_body_rates
-from sim.physics.plant import make_plant
+from sim.physics.models import make_plant
 
 ROOT = Path(__file__).resolve().parents[1]
 PLANT_AIRFRAME = ROOT / "configs" / "airframes" / "modified_quadrotor.yaml"

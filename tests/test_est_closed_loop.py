@@ -32,7 +32,7 @@ from autopilot.topics import GpsSample, GroundTruth, Reference, SensorSample
 from mqshared.airframe import load_airframe
 from mqshared.metrics import integrate_abs
 from sim.config import load_sim_config
-from sim.physics.plant import make_plant
+from sim.physics.models import make_plant
 from sim.sensors import SensorSuite
 
 WAIT_S = 3.0

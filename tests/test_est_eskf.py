@@ -274,7 +274,7 @@ def fly_spinning_plant(rate_rad_s=SPIN_RAD_S, seed=1):
     from mqshared.airframe import load_airframe
     from mqshared.rotations import rotate_world_to_body
     from sim.config import load_sim_config
-    from sim.physics.plant import make_plant
+    from sim.physics.models import make_plant
     from sim.sensors import SensorSuite
     af = load_airframe("configs/airframes/modified_quadrotor.yaml")
     sim = load_sim_config("configs/sim/default.yaml")

@@ -4,7 +4,8 @@ Start here: ``make_plant(model, airframe, dt_s)`` returns a Plant; ``hover_speed
 gives a documented equilibrium; ``effectiveness_matrix`` is Eq. (5).
 Pure: no pymavlink, sockets, clocks or printing below this package.
 """
-from sim.physics.plant import MODELS, Plant, PlantTruth, make_plant
+from sim.physics.models import MODELS, make_plant
+from sim.physics.plant import Plant, PlantTruth
 from sim.physics.rotors import (
     SPIN_SIGN_PAPER,
     SPIN_SIGN_PHYSICAL,

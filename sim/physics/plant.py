@@ -1,9 +1,10 @@
 """The plant: one modified quadrotor stepped at a fixed rate, with faults and a ground plane.
 
 Owns: what both dynamic models share - time, the motors, the faults (beta_i of
-Eq. (4)-(5)), mass/inertia scaling (Task 3), ground contact and crash detection -
-and ``make_plant``, which picks the rigid-body or the paper model. The models
-(sim/physics/rigid.py, sim/physics/paper.py) supply the body dynamics and RK4.
+Eq. (4)-(5)), mass/inertia scaling (Task 3), ground contact and crash detection.
+The models (sim/physics/rigid.py, sim/physics/paper.py) subclass Plant and supply
+the body dynamics and RK4; sim/physics/models.py picks one by name (make_plant),
+so this module imports neither.
 
 Motors: W_cmd is clamped to [0, W_max,i] (NaN -> 0) and W follows the first-order
 lag dW/dt = (W_cmd - W)/tau. That ODE is linear and independent of the body, so
@@ -33,9 +34,6 @@ from dataclasses import dataclass
 from mqshared.airframe import N_ROTORS, SPIN_SIGN_PHYSICAL, Airframe
 from sim.physics.rotors import RotorModel
 
-MODELS = ("rigid", "paper")
-
-
 @dataclass(slots=True)
 class PlantTruth:
     """The true state at ``time_s`` (NED/FRD, SI). Never changed once built; not frozen
@@ -53,20 +51,6 @@ class PlantTruth:
     on_ground: bool
     crashed: bool
     crash_reason: str
-
-
-def make_plant(model: str, airframe: Airframe, dt_s: float = 0.001,
-               crash_speed_m_s: float = 3.0, fault_model: str = "rotor") -> "Plant":
-    """A plant of kind ``model`` ("rigid" or "paper") whose losses act as ``fault_model``
-    (sim/physics/rotors.py FAULT_MODELS); ValueError otherwise."""
-    # The models subclass Plant, so they are imported here rather than at the top.
-    from sim.physics.paper import PaperPlant
-    from sim.physics.rigid import RigidPlant
-
-    kinds = {"rigid": RigidPlant, "paper": PaperPlant}
-    if model not in kinds:
-        raise ValueError(f"unknown plant model {model!r} (expected rigid or paper)")
-    return kinds[model](airframe, dt_s, crash_speed_m_s, fault_model)
 
 
 def _finite(x) -> bool:

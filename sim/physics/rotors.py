@@ -1,13 +1,16 @@
 """Rotor forces of the modified quadrotor: Eq. (3)/(5) and the gyroscopic momentum.
 
-Owns: the faulty effectiveness matrix of Eq. (5) (virtual controls U1..U4 from
-the squared rotor speeds), the rotor spin signs used for the gyroscopic term,
-and a documented hover equilibrium.
+Owns: the rotor set built from the airframe's rotor table (mqshared.airframe
+rotor_table: positions, spin and reaction signs, coefficients), the faulty
+effectiveness matrix of Eq. (5) (virtual controls U1..U4 from the squared rotor
+speeds), the gyroscopic momentum, and a documented hover equilibrium.
 
-Rotor i pushes (1 - beta_i) K_t,i W_i^2 along -z_B from ROTOR_XY_UNIT[i] * l and
-exerts (1 - beta_i) YAW_SIGN[i] K_d,i W_i^2 about z_B (mqshared.airframe). The
-moment r x F of a thrust t_i at (x_i, y_i, 0) along -z_B is (-y_i t_i, x_i t_i, 0),
+Rotor i pushes (1 - beta_i) K_t,i W_i^2 along -z_B from its position r_i and
+exerts (1 - beta_i) s_i K_d,i W_i^2 about z_B (s_i its reaction sign). The
+moment r x F of a thrust t_i at (x_i, y_i, z_i) along -z_B is (-y_i t_i, x_i t_i, 0),
 which gives exactly Eq. (3): U2 = l Kt (W1^2 - W3^2), U3 = l Kt (W4^2 - W2^2).
+RotorModel.wrench is that sum unrolled for six rotors (the fast path the plant
+steps with); wrench_general is the same sum over the table, any rotor count.
 
 Spin signs (rotor angular momentum about +z_B per unit W_i):
 - physical: a rotor's reaction torque opposes its spin, so s_i = -YAW_SIGN[i] =
@@ -25,7 +28,7 @@ from __future__ import annotations
 
 import math
 
-from mqshared.airframe import N_ROTORS, ROTOR_XY_UNIT, SPIN_SIGN_EQ2, SPIN_SIGN_PHYSICAL, YAW_SIGN, Airframe
+from mqshared.airframe import N_ROTORS, SPIN_SIGN_EQ2, SPIN_SIGN_PHYSICAL, Airframe, rotor_table
 
 SPIN_SIGN_PAPER = SPIN_SIGN_EQ2
 HEALTHY = (0.0,) * N_ROTORS
@@ -39,16 +42,16 @@ FAULT_MODELS = ("rotor", "box1_literal", "hover_bias")
 
 
 def effectiveness_matrix(airframe: Airframe, losses=HEALTHY) -> tuple[tuple[float, ...], ...]:
-    """Rows U1..U4 of Eq. (5): U = B (W1^2 .. W6^2) with effectiveness (1 - beta_i)."""
-    r = airframe.rotors
-    l_m = airframe.arm_length_m
+    """Rows U1..U4 of Eq. (5): U = B (W1^2 .. W6^2) with effectiveness (1 - beta_i),
+    from the airframe's rotor table (row i: r_i x the thrust along -z_B, the reaction)."""
+    table = rotor_table(airframe)
     eff = [1.0 - b for b in losses]
-    thrust = [eff[i] * r.thrust_coeff_n_s2[i] for i in range(N_ROTORS)]
+    thrust = [e * r.thrust_coeff_n_s2 for e, r in zip(eff, table)]
     return (
         tuple(thrust),
-        tuple(-ROTOR_XY_UNIT[i][1] * l_m * thrust[i] for i in range(N_ROTORS)),
-        tuple(ROTOR_XY_UNIT[i][0] * l_m * thrust[i] for i in range(N_ROTORS)),
-        tuple(YAW_SIGN[i] * eff[i] * r.drag_torque_coeff_n_m_s2[i] for i in range(N_ROTORS)),
+        tuple(-r.position_B_m[1] * t for r, t in zip(table, thrust)),
+        tuple(r.position_B_m[0] * t for r, t in zip(table, thrust)),
+        tuple(r.reaction_sign * e * r.drag_torque_coeff_n_m_s2 for r, e in zip(table, eff)),
     )
 
 
@@ -62,15 +65,15 @@ def hover_speeds(airframe: Airframe) -> tuple[float, ...]:
     rotors are alike and Kd/Kt is the same on every peripheral rotor).
     Raises ValueError if that equilibrium violates a rotor limit.
     """
-    r = airframe.rotors
+    r, sign = airframe.rotors, [rotor.reaction_sign for rotor in rotor_table(airframe)]
     kt, kd, wmax = r.thrust_coeff_n_s2, r.drag_torque_coeff_n_m_s2, r.speed_max_rad_s
     t_peripheral = 0.5 * min(kt[i] * wmax[i] ** 2 for i in range(4))
     w2 = [t_peripheral / kt[i] for i in range(4)]
-    yaw_peripheral = sum(YAW_SIGN[i] * kd[i] * w2[i] for i in range(4))
+    yaw_peripheral = sum(sign[i] * kd[i] * w2[i] for i in range(4))
     thrust_rest = airframe.mass_kg * airframe.gravity_m_s2 - 4.0 * t_peripheral
     # kt5 x5 + kt6 x6 = thrust_rest and s5 kd5 x5 + s6 kd6 x6 = -yaw_peripheral
     a, b = kt[4], kt[5]
-    c, d = YAW_SIGN[4] * kd[4], YAW_SIGN[5] * kd[5]
+    c, d = sign[4] * kd[4], sign[5] * kd[5]
     det = a * d - b * c
     if det == 0.0:
         raise ValueError("hover_speeds: the coaxial pair cannot balance yaw (equal reaction signs)")
@@ -93,6 +96,7 @@ class RotorModel:
         self.airframe = airframe
         self.fault_model = fault_model
         self.spin_signs = tuple(float(s) for s in spin_signs)
+        self.table = rotor_table(airframe)
         self._gyro = tuple(airframe.rotor_inertia_kg_m2 * s for s in self.spin_signs)
         self.set_losses(HEALTHY, (0.0,) * N_ROTORS)
 
@@ -147,3 +151,19 @@ class RotorModel:
             0.0 + y0 * q0 + y1 * q1 + y2 * q2 + y3 * q3 + y4 * q4 + y5 * q5,
             0.0 + g0 * w0 + g1 * w1 + g2 * w2 + g3 * w3 + g4 * w4 + g5 * w5,
         )
+
+    def wrench_general(self, w_sq, w) -> tuple[float, float, float, float, float]:
+        """wrench() summed over the rotor table, for any number of rotors: force and
+        r x F per rotor, reaction torque, momentum. The fast path is checked against it."""
+        jh = self.airframe.rotor_inertia_kg_m2
+        eff = [1.0 if self.fault_model != "rotor" else 1.0 - b for b in self.losses]
+        u = [0.0, 0.0, 0.0, 0.0, 0.0]
+        for r, e, q, wi, spin in zip(self.table, eff, w_sq, w, self.spin_signs):
+            t = e * r.thrust_coeff_n_s2 * q
+            x, y, _ = r.position_B_m
+            u[0] += t
+            u[1] -= y * t                   # (r x (0, 0, -t))_x
+            u[2] += x * t                   # (r x (0, 0, -t))_y
+            u[3] += r.reaction_sign * e * r.drag_torque_coeff_n_m_s2 * q
+            u[4] += jh * spin * wi
+        return tuple(u)
