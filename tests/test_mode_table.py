@@ -35,13 +35,15 @@ def test_link_encodings_are_the_table():
         mode = FlightMode[row.name]
         assert link_modes.custom_mode(mode) == (row.px4_main << 16) | (row.px4_sub << 24)
         assert link_modes.mode_from_custom_mode(row.custom_mode) is mode
-        std = getattr(mavlink, "MAV_STANDARD_MODE_" + row.standard)
-        assert link_modes.decode_standard_mode(float(std)).mode is mode
+        if row.standard is not None:
+            std = getattr(mavlink, "MAV_STANDARD_MODE_" + row.standard)
+            assert link_modes.decode_standard_mode(float(std)).mode is mode
         assert link_modes.decode_set_mode(float(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED),
                                           row.px4_main, row.px4_sub).mode is mode
     listed = link_modes.available_modes_messages(0)
     assert [m.mode_name for m in listed] == [row.name for row in fm.MODES]
-    assert all(m.properties == 0 for m in listed)          # every row today is selectable
+    assert [m.properties for m in listed] == [
+        0 if row.gcs_selectable else mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE for row in fm.MODES]
 
 
 def test_ground_names_and_choices_are_the_table(monkeypatch):
@@ -49,7 +51,8 @@ def test_ground_names_and_choices_are_the_table(monkeypatch):
         assert ground_modes.name(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, row.custom_mode) == row.name
     assert ground_modes.SETTABLE == {r.name: (r.px4_main, r.px4_sub) for r in fm.MODES if r.gcs_selectable}
     monkeypatch.setenv("COLUMNS", "200")
-    assert "set a mode: HOLD, TAKEOFF, MISSION, LAND, RTL\n" in cli.build_parser().format_help()
+    names = ", ".join(fm.selectable_names(fm.MODES))
+    assert "set a mode: " + names + "\n" in cli.build_parser().format_help()
 
 
 @pytest.mark.parametrize("row", fm.MODES, ids=lambda r: r.name)
@@ -116,4 +119,4 @@ def test_a_row_added_to_a_copy_of_the_table_shows_up_everywhere():
     assert out["decoded"] == "SPIN" and out["ground_name"] == "SPIN"
     assert out["settable"] == base + ["CIRCLE"]
     assert "not selectable" in out["set_spin"] and out["set_circle"] is True
-    assert "set a mode: HOLD, TAKEOFF, MISSION, LAND, RTL, CIRCLE\n" in out["help"]
+    assert "set a mode: " + ", ".join(fm.selectable_names(fm.MODES) + ("CIRCLE",)) + "\n" in out["help"]
