@@ -60,6 +60,9 @@ def test_commander_arming_and_entry_rules_are_the_table(row):
     c = ready()
     mode = FlightMode[row.name]
     entered = c.set_mode(mode)
+    if not row.gcs_selectable:
+        assert "not selectable" in entered.reason and c.mode is FlightMode.HOLD
+        return
     assert entered.ok is (row.gcs_selectable and not row.needs_mission), entered
     if not entered.ok:
         assert c.set_mission(MISSION).ok and c.set_mode(mode).ok
