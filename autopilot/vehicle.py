@@ -191,7 +191,8 @@ class Vehicle:
                 box.gcs.append(self._gcs(m))
             box.log.append(text)
         estimate = self.estimator.estimate()
-        if estimate is not None and time_usec >= self._next_control_us:
+        stepped = estimate is not None and time_usec >= self._next_control_us
+        if stepped:
             # On a grid of sim time, so the rate holds whatever the sensor period; the
             # controller integrates over the time that really passed since its last step.
             period = self._control_period_us
@@ -209,7 +210,7 @@ class Vehicle:
         # (AT2FBC's adaptive laws) runs meanwhile instead of before it.
         self.controller.adapt()
         if self._record is not None:
-            self._after_step(time_usec, box, now_wall_s)
+            self._after_step(time_usec, box, now_wall_s, stepped)
 
     def _autostart(self, t_s: float) -> None:
         """Scenario runs: arm and start the stored mission at an exact sim time."""
@@ -243,10 +244,11 @@ class Vehicle:
         self._last_control_us = None
         self.services.telemetry.scheduler.next_due_us = 0    # streams restart on the new clock
 
-    def _after_step(self, time_usec: int, box: Outbox, now_wall_s: float) -> None:
+    def _after_step(self, time_usec: int, box: Outbox, now_wall_s: float, stepped: bool) -> None:
+        """The record's events (once: only on the sample that made it) and the due streams."""
         rec = self._record
         out, services = rec.commander, self.services
-        for ev in out.events:
+        for ev in (out.events if stepped else ()):
             if ev.kind is EventKind.ITEM_REACHED and ev.seq is not None:
                 box.gcs.append(self._gcs(item_reached_message(ev.seq)))
             if ev.kind is not EventKind.MISSION_CURRENT or ev.severity is not Severity.DEBUG:

@@ -284,6 +284,18 @@ def test_control_rate_holds_on_a_sim_time_grid_with_the_true_dt(rate_hz, expecte
     assert (len(calls) - 1) / span == pytest.approx(min(rate_hz, 250.0), rel=0.05)
 
 
+def test_events_go_out_once_when_sensors_outpace_the_control_rate():
+    """At 100 Hz control on 250 Hz sensors, most samples make no new step: a step's event
+    (here "Takeoff complete") is sent on the sample that made it, not on every later one."""
+    bench = HilBench()
+    bench.vehicle = Vehicle(load_settings("at2fbc", "truth", rate_hz=100.0))
+    bench.step(50)
+    bench.command(mavlink.MAV_CMD_COMPONENT_ARM_DISARM, 1)
+    bench.command(mavlink.MAV_CMD_NAV_TAKEOFF, 0, 0, 0, 0, 0, 0, 2.0)
+    bench.step(1000)                                         # 4 s of sim time
+    assert sum("Takeoff complete" in t for t in bench.texts()) == 1
+
+
 def test_frames_to_the_ground_are_pymavlinks_bytes():
     """The vehicle frames with mqshared/hil_codec.py, not msg.pack(): every frame it sends the
     ground while flying (telemetry, NAMED_VALUE_FLOAT U1..U4, texts, ACKs) is the bytes
