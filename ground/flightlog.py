@@ -7,6 +7,8 @@ and the figures need, with frame and unit in every name:
   in NED around its first sample, the vehicle's true start point (mqshared/geo.py;
   see finish() for why not HOME_POSITION), Euler ZYX from q_WB (mqshared/rotations.py);
 - reference: POSITION_TARGET_LOCAL_NED (the navigator's setpoint) and its yaw;
+- estimate: LOCAL_POSITION_NED (the vehicle's position estimate, NED about its own
+  origin, which HOME_POSITION names: the vehicle keeps its home at local (0, 0, 0));
 - rotors: SERVO_OUTPUT_RAW 1000-2000 us -> W/W_max;
   virtual controls: NAMED_VALUE_FLOAT "U1".."U4" (N, N m); the rotor-effectiveness
   estimate: NAMED_VALUE_FLOAT "MOT1_EFF".."MOT6_EFF" (k_i = 1 - beta_i, issue 10);
@@ -61,6 +63,10 @@ class FlightLog:
     ref_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     ref_p_W_m: np.ndarray = field(default_factory=lambda: _empty(3))
     ref_yaw_rad: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    est_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    est_p_W_m: np.ndarray = field(default_factory=lambda: _empty(3))   # about the vehicle's origin
+    # The true start in NED about the vehicle's origin (HOME_POSITION), None without either.
+    start_in_home_m: tuple[float, float, float] | None = None
     rotor_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     rotor_norm: np.ndarray = field(default_factory=lambda: _empty(6))
     u_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
@@ -93,6 +99,7 @@ class _Extractor:
         self.clock_s: float | None = None
         self.truth: list = []          # (t, lat_deg, lon_deg, alt_m, euler)
         self.ref_t, self.ref = [], []
+        self.est_t, self.est = [], []
         self.rotor_t, self.rotor = [], []
         self.u_rows: dict[float, list] = {}
         self.eff_rows: dict[float, list] = {}
@@ -145,8 +152,12 @@ class _Extractor:
             self.ref_t.append(t)
             self.ref.append(row)
 
-    def _on_local_position_ned(self, msg, src) -> None:     # the clock only: no figure plots the estimate
-        self._tick(msg.time_boot_ms * 1e-3)
+    def _on_local_position_ned(self, msg, src) -> None:
+        t = msg.time_boot_ms * 1e-3
+        self._tick(t)
+        if src[1] == AUTOPILOT_COMPONENT:
+            self.est_t.append(t)
+            self.est.append((msg.x, msg.y, msg.z))
 
     def _on_attitude(self, msg, src) -> None:
         self._tick(msg.time_boot_ms * 1e-3)
@@ -227,11 +238,13 @@ class _Extractor:
                 offset = origin.to_ned(log.home.lat_deg, log.home.lon_deg, log.home.alt_m)
                 log.notes.append("vehicle home (HOME_POSITION) is %.3f m N, %.3f m E, %.3f m D of the true "
                                  "start" % offset)
+                log.start_in_home_m = log.home.to_ned(*self.truth[0][1:4])
             rows = [(*origin.to_ned(lat, lon, alt), *eul) for _, lat, lon, alt, eul in self.truth]
             t, v = _sorted([r[0] for r in self.truth], rows, 6)
             log.truth_t_s, log.truth_p_W_m, log.truth_euler_rad = t, v[:, :3], v[:, 3:]
         t, v = _sorted(self.ref_t, self.ref, 4)
         log.ref_t_s, log.ref_p_W_m, log.ref_yaw_rad = t, v[:, :3], v[:, 3]
+        log.est_t_s, log.est_p_W_m = _sorted(self.est_t, self.est, 3)
         log.rotor_t_s, log.rotor_norm = _sorted(self.rotor_t, self.rotor, 6)
         log.u_t_s, log.u = _sorted(list(self.u_rows), list(self.u_rows.values()), 4)
         log.eff_t_s, log.eff = _sorted(list(self.eff_rows), list(self.eff_rows.values()), 6)
@@ -243,14 +256,15 @@ class _Extractor:
 # messages (ground/tlog.py, ``decode``). The FlightLog of such a read has no rotor series
 # (NAMED_VALUE_FLOAT is read: the report's fdi block needs MOTn_EFF), and its untimed
 # events (texts, modes, ACKs, items reached) are
-# stamped on the truth and reference clock alone, up to one 50 Hz telemetry period
-# earlier than in a full read (so mission_start_s may be too). Its truth, reference,
-# lost frames and notes are the full read's.
+# stamped on the truth, reference and estimate clock alone, up to one 50 Hz telemetry
+# period earlier than in a full read (so mission_start_s may be too). Its truth,
+# reference, estimate, lost frames and notes are the full read's.
 REPORT_MESSAGES = frozenset({
     mavlink.MAVLINK_MSG_ID_HIL_STATE_QUATERNION, mavlink.MAVLINK_MSG_ID_POSITION_TARGET_LOCAL_NED,
     mavlink.MAVLINK_MSG_ID_HEARTBEAT, mavlink.MAVLINK_MSG_ID_COMMAND_ACK, mavlink.MAVLINK_MSG_ID_PARAM_VALUE,
     mavlink.MAVLINK_MSG_ID_STATUSTEXT, mavlink.MAVLINK_MSG_ID_MISSION_ITEM_REACHED,
     mavlink.MAVLINK_MSG_ID_HOME_POSITION, mavlink.MAVLINK_MSG_ID_NAMED_VALUE_FLOAT,
+    mavlink.MAVLINK_MSG_ID_LOCAL_POSITION_NED,
 })
 
 

@@ -20,6 +20,14 @@ interval that changes sign split at its zero.
 Units: m s for x, y, z and rad s for the angles. Resolution: the truth carries
 lat/lon in degE7 (about 1.1 cm north, 0.9 cm east here) and alt in mm.
 
+Estimate error (``estimate_error_iae``): the vehicle's position estimate
+(LOCAL_POSITION_NED) minus the truth in the estimator's own frame, IAE per NED axis
+(m s) with the same integral. North and east are about the vehicle's origin
+(HOME_POSITION, the mean of its first GPS fixes), so the origin's own averaging error
+is no estimate error; down is from where the vehicle started (every estimator takes its
+height relative to its start: the baro, or the first truth sample). The estimate is
+interpolated at the truth samples (it is streamed at the same 50 Hz, staggered).
+
 Window defaults: t0 = mission start (ground/flightlog.py), duration = to the end.
 Must not: print; reading the tlog is ground/tlog.py's job.
 """
@@ -32,8 +40,9 @@ import numpy as np
 
 from ground.flightlog import FlightLog, extract
 from ground.tlog import read_tlog
-from mqshared.metrics import iae_per_axis, tilt_iae_lower_bound, wrap_angle
-from mqshared.names import AXES, UNITS
+from mqshared.metrics import iae_per_axis, integrate_abs, tilt_iae_lower_bound, wrap_angle
+from mqshared.names import AXES, ESTIMATE_AXES, UNITS
+
 
 def tracking_errors(log: FlightLog) -> tuple[np.ndarray, np.ndarray]:
     """(t_s, errors) at the truth samples inside the reference's span; errors is N x 6 (AXES)."""
@@ -50,6 +59,31 @@ def tracking_errors(log: FlightLog) -> tuple[np.ndarray, np.ndarray]:
     yaw_ref = np.interp(t, log.ref_t_s, np.unwrap(log.ref_yaw_rad))
     err[:, 5] = wrap_angle(log.truth_euler_rad[inside, 2] - yaw_ref)
     return t, err
+
+
+def estimate_errors(log: FlightLog) -> tuple[np.ndarray, np.ndarray] | None:
+    """(t_s, errors N x 3 in ESTIMATE_AXES, m) at the truth samples inside the estimate's span;
+    None if the log has no estimate, no truth or no HOME_POSITION (the estimator's origin)."""
+    if len(log.est_t_s) < 2 or len(log.truth_t_s) == 0 or log.start_in_home_m is None:
+        return None
+    inside = (log.truth_t_s >= log.est_t_s[0]) & (log.truth_t_s <= log.est_t_s[-1])
+    t = log.truth_t_s[inside]
+    # The truth is about the true start: shifted into the vehicle's frame horizontally.
+    shift = (log.start_in_home_m[0], log.start_in_home_m[1], 0.0)
+    err = np.empty((len(t), 3))
+    for k in range(3):
+        err[:, k] = np.interp(t, log.est_t_s, log.est_p_W_m[:, k]) - (log.truth_p_W_m[inside, k] + shift[k])
+    return t, err
+
+
+def estimate_error_iae(log: FlightLog, t0_s: float, t1_s: float) -> dict | None:
+    """{north, east, down: IAE of the position estimate's error over [t0, t1], m s}, or None
+    without an estimate (see estimate_errors)."""
+    errors = estimate_errors(log)
+    if errors is None:
+        return None
+    t, err = errors
+    return {axis: integrate_abs(t, err[:, k], t0_s, t1_s)[0] for k, axis in enumerate(ESTIMATE_AXES)}
 
 
 def iae_from_log(log: FlightLog, t0_s: float | None = None, duration_s: float | None = None) -> dict:
@@ -72,6 +106,7 @@ def iae_from_log(log: FlightLog, t0_s: float | None = None, duration_s: float | 
         "iae": iae,
         "max_abs_error": peak,
         "tilt_iae_bound": tilt_iae_lower_bound(log.ref_t_s, log.ref_p_W_m, log.ref_yaw_rad, start, stop),
+        "estimate_error_iae": estimate_error_iae(log, start, stop),
         "t0_s": start,
         "duration_s": stop - start,
         "requested_t0_s": t0_s,
@@ -97,7 +132,8 @@ def parse_window(text: str) -> tuple[float, float]:
 def compute_iae(tlog_path: str | Path, t0_s: float | None = None, duration_s: float | None = None) -> dict:
     """IAE per axis of the flight in ``tlog_path`` over [t0, t0 + duration] (sim seconds).
 
-    Returns {"iae": {x, y, z, phi, theta, psi}, "max_abs_error": {...}, "t0_s",
+    Returns {"iae": {x, y, z, phi, theta, psi}, "max_abs_error": {...}, "tilt_iae_bound",
+    "estimate_error_iae": {north, east, down} or None, "t0_s",
     "duration_s" (the window actually used), "requested_t0_s", "requested_duration_s",
     "samples", "mission_start_s", "units", "notes"}. ValueError names what is missing.
     """

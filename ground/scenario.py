@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any, Literal
 
 from ground.missions_format import MissionItem, MissionPlan, items_from_plan, load_mission
-from mqshared.names import AXES, CONTROLLERS
+from mqshared.names import AXES, CONTROLLERS, ESTIMATE_AXES
 from mqshared.strict_yaml import ConfigError, build, load_file
 
 _TIME = {"min": 0.0, "max": 1e5}     # s of sim time: a day is more than any scenario flies
@@ -71,6 +71,15 @@ class AxisValues:
 
 
 @dataclass(frozen=True)
+class NedValues:
+    """One number per NED axis (the position estimate's error IAE, m s); null = not judged."""
+
+    north: float | None = None
+    east: float | None = None
+    down: float | None = None
+
+
+@dataclass(frozen=True)
 class Expectations:
     """What a scenario claims. The *_min forms pin a claimed FAILURE (e.g. Task 4: honest
     physics cannot hold position), so that a too-good result is caught as well."""
@@ -86,6 +95,8 @@ class Expectations:
     # and no false alarm; null = not judged
     fdi_max_delay_s: float | None = field(default=None, metadata={"min": 0.0})
     fdi_max_error: float | None = field(default=None, metadata={"min": 0.0, "max": 1.0})
+    # the vehicle's position estimate against the truth (report.json estimate_error_iae)
+    estimate_error_iae_max: NedValues = NedValues()
 
 
 @dataclass(frozen=True)
@@ -204,4 +215,18 @@ def judge(exp: Expectations, iae: dict, max_abs_error: dict, crashed: bool, comp
             value = values.get(axis)
             passed = value is not None and math.isfinite(value) and (value <= limit if at_most else value >= limit)
             out.append({"name": f"{label}.{axis}", "limit": limit, "value": value, "passed": passed})
+    return out
+
+
+def judge_estimate(exp: Expectations, estimate_error_iae: dict | None) -> list[dict]:
+    """[{name, limit, value, passed}] for each estimate_error_iae_max axis stated; a log
+    without an estimate fails them."""
+    out = []
+    for axis in ESTIMATE_AXES:
+        limit = getattr(exp.estimate_error_iae_max, axis)
+        if limit is None:
+            continue
+        value = None if estimate_error_iae is None else estimate_error_iae.get(axis)
+        passed = value is not None and math.isfinite(value) and value <= limit
+        out.append({"name": f"estimate_error_iae_max.{axis}", "limit": limit, "value": value, "passed": passed})
     return out

@@ -33,7 +33,7 @@ from ground.report import parse_window
 from ground.scenario import load_scenario
 from ground.scenario_run import TRANSPORTS, RunOptions, run_scenario
 from ground.view import start_view
-from mqshared.names import AXES, CONTROLLERS, UNITS
+from mqshared.names import AXES, CONTROLLERS, ESTIMATE_AXES, UNITS
 from mqshared.resources import bundled_scenarios, controller_variants, scenario_path
 from mqshared.strict_yaml import ConfigError
 
@@ -55,6 +55,10 @@ def summary_text(r: dict) -> str:
     lines += ["", f"{crash}; mission {'completed' if r['completed'] else 'not completed'} "
               f"({len(r['items_reached'])} of {r['items']} items reached); real-time factor "
               f"{_fmt(r['rtf'])}; wall {r['wall_s']:.2f} s", ""]
+    est = r.get("estimate_error_iae")
+    if est is not None:
+        lines += ["position estimate error IAE (estimate - truth, m s): "
+                  + ", ".join(f"{ax} {est[ax]:.4f}" for ax in ESTIMATE_AXES), ""]
     for w in r.get("windows", ()):
         a, b = w["window"]
         lines.append(f"IAE over {a:g} .. {b:g} s after the mission start: "

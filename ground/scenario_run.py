@@ -38,7 +38,7 @@ from ground.fdi_report import fdi_block, judge_fdi
 from ground.flightlog import REPORT_MESSAGES, extract
 from ground.mission import upload
 from ground.report import iae_from_log
-from ground.scenario import Scenario, judge, sim_schedule_yaml, sim_wind_args
+from ground.scenario import Scenario, judge, judge_estimate, sim_schedule_yaml, sim_wind_args
 from ground.tlog import TlogWriter, read_tlog
 from mqshared.mavlink_ids import LOOPBACK
 
@@ -263,6 +263,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     checks = judge(scn.expectations, result["iae"], result["max_abs_error"], crashed, completed)
     fdi = fdi_block(log, t0)
     checks += judge_fdi(fdi, scn.expectations.fdi_max_delay_s, scn.expectations.fdi_max_error)
+    checks += judge_estimate(scn.expectations, result["estimate_error_iae"])
     report = {
         "scenario": scn.name, "description": scn.description, "source": scn.source,
         "controller": controller, "gains": scn.gains, "estimator": estimator, "model": scn.model,
@@ -271,6 +272,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         "window_s": [result["t0_s"], result["t0_s"] + result["duration_s"]],
         "iae": result["iae"], "max_abs_error": result["max_abs_error"], "units": result["units"],
         "tilt_iae_bound": result["tilt_iae_bound"], "windows": _windows(log, t0, opts.windows),
+        "estimate_error_iae": result["estimate_error_iae"],
         "crashed": crashed, "crash_reason": summary["crash_reason"],
         "completed": completed, "items_reached": sorted(reached), "items": len(items),
         "rtf": round(summary["real_time_factor"], 2),

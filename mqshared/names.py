@@ -1,6 +1,6 @@
 """Shared names: one source for the words every program, runner and report uses.
 
-Owns: the tracking-error axes and their IAE units, the controllers in one order
+Owns: the tracking-error axes and their IAE units, the position-estimate error axes, the controllers in one order
 (the paper's Table 3 order, PID last), the paper's Task 1 fault set and the sim's per-motor fault parameter
 names (motors 1..6, mqshared/airframe.py N_ROTORS).
 Must not: import a program package or do I/O (pure data).
@@ -13,6 +13,8 @@ AXES = ("x", "y", "z", "phi", "theta", "psi")
 # IAE units per axis (the error's unit times seconds).
 UNITS = {"x": "m s", "y": "m s", "z": "m s", "phi": "rad s", "theta": "rad s", "psi": "rad s"}
 HORIZONTAL_AXES = ("x", "y")
+# The position estimate's error axes (NED; its IAE is in m s), report.json estimate_error_iae.
+ESTIMATE_AXES = ("north", "east", "down")
 
 CONTROLLERS = ("at2fbc", "gfdtsmc", "ibsmc", "bc", "pid")
 
