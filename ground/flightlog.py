@@ -8,7 +8,7 @@ and the figures need, with frame and unit in every name:
   see finish() for why not HOME_POSITION), Euler ZYX from q_WB (mqshared/rotations.py);
 - reference: POSITION_TARGET_LOCAL_NED (the navigator's setpoint) and its yaw;
 - estimate: LOCAL_POSITION_NED (the vehicle's position estimate, NED about its own
-  origin, which HOME_POSITION names: the vehicle keeps its home at local (0, 0, 0));
+  origin; HOME_POSITION gives a point in both forms, geodetic and local x, y, z);
 - rotors: SERVO_OUTPUT_RAW 1000-2000 us -> W/W_max;
   virtual controls: NAMED_VALUE_FLOAT "U1".."U4" (N, N m); the rotor-effectiveness
   estimate: NAMED_VALUE_FLOAT "MOT1_EFF".."MOT6_EFF" (k_i = 1 - beta_i, issue 10);
@@ -65,7 +65,8 @@ class FlightLog:
     ref_yaw_rad: np.ndarray = field(default_factory=lambda: np.zeros(0))
     est_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     est_p_W_m: np.ndarray = field(default_factory=lambda: _empty(3))   # about the vehicle's origin
-    # The true start in NED about the vehicle's origin (HOME_POSITION), None without either.
+    # The true start in the vehicle's local frame (HOME_POSITION's point and its x, y, z),
+    # None without either.
     start_in_home_m: tuple[float, float, float] | None = None
     rotor_t_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
     rotor_norm: np.ndarray = field(default_factory=lambda: _empty(6))
@@ -104,6 +105,7 @@ class _Extractor:
         self.u_rows: dict[float, list] = {}
         self.eff_rows: dict[float, list] = {}
         self.homes: list[GeoOrigin] = []
+        self.home_local: list[tuple[float, float, float]] = []     # HOME_POSITION x, y, z
         self.log = FlightLog()
         self._starter_ack_s: float | None = None
         self._assembler = TextAssembler()
@@ -181,6 +183,7 @@ class _Extractor:
 
     def _on_home_position(self, msg, src) -> None:
         self.homes.append(GeoOrigin(msg.latitude * 1e-7, msg.longitude * 1e-7, msg.altitude * 1e-3))
+        self.home_local.append((msg.x, msg.y, msg.z))
 
     def _on_heartbeat(self, msg, src) -> None:
         if src[1] != AUTOPILOT_COMPONENT:
@@ -238,7 +241,9 @@ class _Extractor:
                 offset = origin.to_ned(log.home.lat_deg, log.home.lon_deg, log.home.alt_m)
                 log.notes.append("vehicle home (HOME_POSITION) is %.3f m N, %.3f m E, %.3f m D of the true "
                                  "start" % offset)
-                log.start_in_home_m = log.home.to_ned(*self.truth[0][1:4])
+                # in the vehicle's frame: where the home point lies in it, plus the start about home
+                log.start_in_home_m = tuple(a + b for a, b in zip(
+                    self.home_local[0], log.home.to_ned(*self.truth[0][1:4])))
             rows = [(*origin.to_ned(lat, lon, alt), *eul) for _, lat, lon, alt, eul in self.truth]
             t, v = _sorted([r[0] for r in self.truth], rows, 6)
             log.truth_t_s, log.truth_p_W_m, log.truth_euler_rad = t, v[:, :3], v[:, 3:]

@@ -119,7 +119,10 @@ def test_position_messages():
     h = built("home_position", snap(home_p_W_m=(1.0, 2.0, -0.5)))
     hl = ORIGIN.to_geodetic(1.0, 2.0, -0.5)
     assert (h.latitude, h.longitude, h.altitude) == (round(hl[0] * 1e7), round(hl[1] * 1e7), 470500)
-    assert (h.x, h.y, h.z) == (1.0, 2.0, -0.5)
+    # x, y, z: where the point sent (rounded to degE7, mm) lies in the local frame
+    assert (h.x, h.y, h.z) == pytest.approx(ORIGIN.to_ned(h.latitude * 1e-7, h.longitude * 1e-7,
+                                                          h.altitude * 1e-3), abs=1e-6)
+    assert (h.x, h.y, h.z) == pytest.approx((1.0, 2.0, -0.5), abs=0.01)
     for name in ("global_position_int", "home_position"):
         assert getattr(telemetry, name)(snap(origin=None)) is None
     assert telemetry.home_position(snap(home_p_W_m=None)) is None

@@ -162,9 +162,12 @@ def home_position(s: VehicleSnapshot):
     if s.origin is None or s.home_p_W_m is None:
         return None
     lat, lon, alt_m = s.origin.to_geodetic(*s.home_p_W_m)
+    lat_e7, lon_e7, alt_mm = round(lat * 1e7), round(lon * 1e7), round(alt_m * 1000.0)
+    # x, y, z: the local position of the point sent (degE7 is ~1 cm), so a ground tool can
+    # place the local frame's origin exactly (ground/report.py's estimate error does).
+    x, y, z = s.origin.to_ned(lat_e7 * 1e-7, lon_e7 * 1e-7, alt_mm * 1e-3)
     return mavlink.MAVLink_home_position_message(
-        round(lat * 1e7), round(lon * 1e7), round(alt_m * 1000.0), *s.home_p_W_m,
-        [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, s.time_usec)
+        lat_e7, lon_e7, alt_mm, x, y, z, [1.0, 0.0, 0.0, 0.0], 0.0, 0.0, 0.0, s.time_usec)
 
 
 def battery_status(s: VehicleSnapshot):
