@@ -80,8 +80,8 @@ def run_one(job: dict) -> dict:
     if not keep:
         shutil.rmtree(out, ignore_errors=True)
     rec.update(passed=passed, failure=failure, checks=checks,
-               **{k: report[k] for k in ("iae", "max_abs_error", "tilt_iae_bound", "windows", "crashed",
-                                         "crash_reason", "completed", "faults", "plant_changes", "rtf",
+               **{k: report[k] for k in ("iae", "max_abs_error", "tilt_iae_bound", "estimate_error_iae", "windows",
+                                         "crashed", "crash_reason", "completed", "faults", "plant_changes", "rtf",
                                          "flight_wall_s")},
                wall_s=round(time.monotonic() - t0, 3), log_dir=str(out) if keep else None)
     return rec
