@@ -13,7 +13,10 @@ of (position, velocity, acceleration), fed that seed's GPS position and velocity
 gives the flight's own noise), with the accelerometer's noise and g times the gyro's
 (the tilt it leaves) as its process noise, from configs/sim/default.yaml, and its origin the
 mean of the first ``origin_fixes`` fixes, as the EKF's. The flight's coupling (attitude, yaw)
-only adds to it, so no estimator of these sensors does much better than this column.
+only adds to it, so no estimator of these sensors does much better than this column (on
+average: on one draw another filter may be luckier). "at rest" is the same filter also told
+that the velocity is zero until the mission starts (the vehicle sits on the ground until
+then; EKF2 fuses zero velocity at rest, our EKF does not).
 
     python bench/estimate_error_seeds.py [--seeds 1,...,10] [--workers N] [--out DIR]
 
@@ -43,6 +46,7 @@ ROOT = Path(__file__).resolve().parents[1]
 SCENARIO = ROOT / "configs" / "scenarios" / "task1_rigid_ekf.yaml"
 ESTIMATOR = ROOT / "configs" / "autopilot" / "estimator.yaml"
 TARGET_NE, TARGET_D = 1.5, 1.0          # issue 16's done-when, m s
+_REST_VEL_VAR = 1e-8                      # (m/s)^2: a vehicle at rest on the ground
 _STILL = PlantTruth(0.0, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (1.0, 0.0, 0.0, 0.0),
                     (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), (0.0, 0.0, -9.81), (0.0,) * 6, True, False, "")
 
@@ -61,8 +65,10 @@ def gps_noise(seed: int, seconds: float) -> np.ndarray:
     return np.array(rows[1:])
 
 
-def bound_iae(noise: np.ndarray, t0_s: float, t1_s: float, origin_fixes: int) -> tuple[float, float]:
-    """(N, E) IAE over [t0, t1] of the known-motion filter's position error (see the docstring)."""
+def bound_iae(noise: np.ndarray, t0_s: float, t1_s: float, origin_fixes: int,
+              rest_until_s: float = 0.0) -> tuple[float, float]:
+    """(N, E) IAE over [t0, t1] of the known-motion filter's position error (see the docstring);
+    before ``rest_until_s`` it also knows the velocity is zero (the vehicle at rest)."""
     s = load_sim_config(DEFAULT_CONFIG).sensors
     imu_dt = load_sim_config(DEFAULT_CONFIG).hil_period_usec * 1e-6
     q_vel = s.accel.noise_m_s2 ** 2 * imu_dt                   # m^2/s^3: velocity random walk
@@ -79,6 +85,8 @@ def bound_iae(noise: np.ndarray, t0_s: float, t1_s: float, origin_fixes: int) ->
             x = F @ x
             P = F @ P @ F.T + np.diag((q_vel * T ** 3 / 3.0, q_vel * T, q_acc * T))
             meas = [(1, row[2 + axis], r_vel)]
+            if t < rest_until_s:
+                meas.append((1, 0.0, _REST_VEL_VAR))
             if len(fixes) < origin_fixes:
                 fixes.append(row[axis])
                 if len(fixes) == origin_fixes:            # the estimate is 0 at the origin: its error
@@ -123,20 +131,22 @@ def main(argv=None) -> int:
     t0, t1 = scn.start_at_s, scn.start_at_s + scn.duration_s
     print(f"{scn.name}: position estimate error IAE (m s) over the {scn.duration_s:g} s from the mission "
           f"start, per seed; target N, E <= {TARGET_NE:g}, D <= {TARGET_D:g}; campaign in {out}")
-    print("| seed | north | east | down | bound north | bound east | within target |")
-    print("|---|---:|---:|---:|---:|---:|---|")
+    print("| seed | north | east | down | bound north | bound east | at rest: north | east | within target |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---|")
     worst = 0.0
     for r in records:
         seed = r["params"]["seed"]
         est = r.get("estimate_error_iae")
-        bn, be = bound_iae(gps_noise(seed, t1 + 1.0), t0, t1, origin_fixes)
+        noise = gps_noise(seed, t1 + 1.0)
+        bounds = " | ".join(f"{v:.3f}" for v in bound_iae(noise, t0, t1, origin_fixes)
+                            + bound_iae(noise, t0, t1, origin_fixes, rest_until_s=t0))
         if r.get("error") or est is None:
-            print(f"| {seed} | - | - | - | {bn:.3f} | {be:.3f} | ERROR: {r.get('error')} |")
+            print(f"| {seed} | - | - | - | {bounds} | ERROR: {r.get('error')} |")
             continue
         n, e, d = (est[a] for a in ESTIMATE_AXES)
         worst = max(worst, n, e)
         ok = n <= TARGET_NE and e <= TARGET_NE and d <= TARGET_D
-        print(f"| {seed} | {n:.3f} | {e:.3f} | {d:.3f} | {bn:.3f} | {be:.3f} | {'yes' if ok else 'NO'} |")
+        print(f"| {seed} | {n:.3f} | {e:.3f} | {d:.3f} | {bounds} | {'yes' if ok else 'NO'} |")
     print(f"estimate_worst_ne_iae={worst:.3f}")
     return 0 if all(not r.get("error") for r in records) else 1
 

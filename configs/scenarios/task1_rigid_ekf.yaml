@@ -18,6 +18,9 @@ expectations:   # measured 2026-12-17: x 7.67, y 4.12, z 0.72, phi 0.57, theta 0
   no_crash: true
   mission_completed: true
   iae_max: {x: 9.5, y: 5.5, z: 1.0, phi: 0.75, theta: 0.9, psi: 0.4}
+  # the position estimate against the truth (issue 16's target), measured 2026-12-20 on this
+  # seed: north 0.765, east 0.691, down 0.361 m s (bench/estimate_error_seeds.py for seeds 1-10)
+  estimate_error_iae_max: {north: 1.5, east: 1.5, down: 1.0}
 paper:   # Table 3 (Task 1, faulty), IAE
   at2fbc: {x: 1.4676, y: 1.6185, z: 0.1092, phi: 0.1936, theta: 0.1974, psi: 0.0259}
   gfdtsmc: {x: 4.65, y: 3.720, z: 7.376, phi: 0.125, theta: 0.130, psi: 10.03}
