@@ -47,12 +47,12 @@ class GFDTSMCGains:
     c_b2: float = gain("GF_CB2", 0.0, 100.0, "1/s^3", "c2 b = c6 b: numerator of c2, c6 (Table 2: 8)")
     c_rate: float = gain("GF_C3", 0.01, 10.0, "", "c3 = c7 on theta', phi' (Table 2: 1)")
     c_att: float = gain("GF_C4", 0.01, 50.0, "1/s", "c4 = c8 on theta, phi (Table 2: 6)")
-    alpha_fa: float = gain("GF_ALPHA12", 0.0, 100.0, "1/s", "alpha1, alpha2 (z, psi) (Table 2: 10)")
-    alpha_ua: float = gain("GF_ALPHA34", 0.0, 100.0, "1/s", "alpha3, alpha4 (x, y) (Table 2: 10)")
+    alpha_fa: float = gain("GF_ALPHA12", 0.0, 500.0, "1/s", "alpha1, alpha2 (z, psi) (Table 2: 10)")
+    alpha_ua: float = gain("GF_ALPHA34", 0.0, 500.0, "1/s", "alpha3, alpha4 (x, y) (Table 2: 10)")
     beta_fa: float = gain("GF_BETA12", 0.0, 100.0, "", "beta1, beta2 terminal gains (Table 2: 1)")
     beta_ua: float = gain("GF_BETA34", 0.0, 100.0, "", "beta3, beta4 terminal gains (Table 2: 1)")
-    eps_fa: float = gain("GF_EPS12", 0.0, 200.0, "1/s", "eps1, eps2 reaching rates (Table 2: 30)")
-    eps_ua: float = gain("GF_EPS34", 0.0, 200.0, "1/s", "eps3, eps4 reaching rates (Table 2: 10)")
+    eps_fa: float = gain("GF_EPS12", 0.0, 500.0, "1/s", "eps1, eps2 reaching rates (Table 2: 30)")
+    eps_ua: float = gain("GF_EPS34", 0.0, 500.0, "1/s", "eps3, eps4 reaching rates (Table 2: 10)")
     eta_fa: float = gain("GF_ETA12", 0.0, 100.0, "", "eta1, eta2 terminal reaching gains (Table 2: 2)")
     eta_ua: float = gain("GF_ETA34", 0.0, 100.0, "", "eta3, eta4 terminal reaching gains (Table 2: 1)")
     m_prime: int = gain("GF_MPRIME", 1, 99, "", "m' of the surface exponent m'/n' (Table 2: 7)")
@@ -64,6 +64,14 @@ class GFDTSMCGains:
     u1_min_g: float = gain("GF_U1_MIN_G", 0.0, 1.0, "", "U1 floor, fraction of nominal m g (ours)")
     u1_max_g: float = gain("GF_U1_MAX_G", 1.0, 4.0, "", "U1 ceiling, fraction of nominal m g (ours)")
     torque_max: float = gain("GF_TORQUE_MAX", 0.01, 10.0, "N m", "clamp of the integrated U2..U4 (ours)")
+    rate_max: float = gain("GF_RATE_MAX", 0.0, 10.0, "rad/s",
+                           "bounded variant: roll/pitch implicit rate-setpoint limit; 0 = Table 2's form", 0.0)
+    ki_z: float = gain("GF_KI_Z", 0.0, 10.0, "1/s^2",
+                       "bounded variant: integral of e_z in s1; 0 = Table 2's form", 0.0)
+    ki_psi: float = gain("GF_KI_PSI", 0.0, 10.0, "1/s^2",
+                         "bounded variant: integral of e_psi in s2; 0 = Table 2's form", 0.0)
+    chi_max: float = gain("GF_CHI_MAX", 0.0, 100.0, "m s | rad s",
+                          "bounded variant: clamp of those integrals (anti-windup)", 0.0)
 
     def __post_init__(self):
         if self.m_prime >= self.n_prime or self.m_exp >= self.n_exp:
@@ -92,6 +100,7 @@ class GFDTSMC:
         self._u = [n.mass_kg * n.gravity_m_s2, 0.0, 0.0, 0.0]
         self._s = [0.0] * 4
         self._sigma = [0.0] * 4
+        self._chi = [0.0, 0.0]      # integrals of e_z, e_psi (bounded variant)
 
     def update(self, t_s, dt_s, est, ref) -> Wrench:
         g, n = self.gains, self.nominal
@@ -121,12 +130,23 @@ class GFDTSMC:
         a_d = grav - u1 / m * cphi * ctheta - k3 * wz
         pt, free_t = self._bounded(c1 * df + c2 * ef, c4 * g.tilt_max)
         pp, free_p = self._bounded(c5 * dr + c6 * er, c8 * g.tilt_max)
-        s = (dz + g.c_z * ez, depsi + g.c_psi * epsi,
-             pt + c3 * dtheta + c4 * theta, pp + c7 * dphi + c8 * phi)
-        ds = (a_d - az + g.c_z * dz,
+        s = [dz + g.c_z * ez, depsi + g.c_psi * epsi,
+             pt + c3 * dtheta + c4 * theta, pp + c7 * dphi + c8 * phi]
+        ds = [a_d - az + g.c_z * dz,
               u4 / iz + f_psi - ref.yaw_acc_rad_s2 + g.c_psi * depsi,
               (c1 * (a_f - af) + c2 * df if free_t else 0.0) + c3 * (u3 / iy + f_theta) + c4 * dtheta,
-              (c5 * (a_r - ar) + c6 * dr if free_p else 0.0) + c7 * (u2 / ix + f_phi) + c8 * dphi)
+              (c5 * (a_r - ar) + c6 * dr if free_p else 0.0) + c7 * (u2 / ix + f_phi) + c8 * dphi]
+        if g.ki_z > 0.0 or g.ki_psi > 0.0:
+            self._integral_surfaces(s, ds, ez, epsi, dt_s)
+        if g.rate_max > 0.0:
+            # s3 = c3 (theta' - r), r = -(pt + c4 theta) / c3 the implicit rate setpoint:
+            # within +-rate_max as written above; clipped, r is constant and drops out of s3'.
+            for i, part, c_r, rate, torque in ((2, pt, c3, dtheta, u3 / iy + f_theta),
+                                               (3, pp, c7, dphi, u2 / ix + f_phi)):
+                r = -(part + (c4 if i == 2 else c8) * (theta if i == 2 else phi)) / c_r
+                if not -g.rate_max < r < g.rate_max:
+                    s[i] = c_r * (rate - math.copysign(g.rate_max, r))
+                    ds[i] = c_r * torque
         gain_u = (-cphi * ctheta / m, 1.0 / iz, c3 / iy, c7 / ix)
         alpha = (g.alpha_fa, g.alpha_fa, g.alpha_ua, g.alpha_ua)
         beta = (g.beta_fa, g.beta_fa, g.beta_ua, g.beta_ua)
@@ -149,6 +169,18 @@ class GFDTSMC:
         u2 = min(max(u2 + dt_s * du[3], -tmax), tmax)
         self._u = [u1, u2, u3, u4]
         return Wrench(u1, u2, u3, u4)
+
+    def _integral_surfaces(self, s, ds, ez: float, epsi: float, dt_s: float) -> None:
+        """s1 += ki_z chi_z, s2 += ki_psi chi_psi (chi: clamped integrals of e_z, e_psi), and
+        their derivatives ki e (while the clamp holds chi, its derivative is zero)."""
+        g, lim = self.gains, self.gains.chi_max
+        for i, e, ki in ((0, ez, g.ki_z), (1, epsi, g.ki_psi)):
+            if ki > 0.0:
+                chi = self._chi[i] + e * dt_s
+                held = not -lim < chi < lim
+                self._chi[i] = math.copysign(lim, chi) if held else chi
+                s[i] += ki * self._chi[i]
+                ds[i] += 0.0 if held else ki * e
 
     @staticmethod
     def _bounded(x: float, lim: float):
