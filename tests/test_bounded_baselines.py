@@ -19,7 +19,8 @@ def _max_xy_error(f) -> float:
     return max(f.max_abs_error("x"), f.max_abs_error("y"))
 
 
-@pytest.mark.parametrize("kind,variant", [("bc", "bc_bounded"), ("ibsmc", "ibsmc_bounded"), ("pid", "pid_bounded")])
+@pytest.mark.parametrize("kind,variant", [("bc", "bc_bounded"), ("ibsmc", "ibsmc_bounded"), ("pid", "pid_bounded"),
+                                          ("gfdtsmc", "gfdtsmc_bounded")])
 def test_a_bounded_baseline_holds_task1_where_its_table2_form_drifts(kind, variant):
     bounded, table2 = _fly(kind, variant), _fly(kind, kind)
     assert not bounded.crashed and _max_xy_error(bounded) < 3.0
@@ -38,7 +39,8 @@ def test_a_campaign_or_table_names_a_variant_by_its_file():
     from ground.scenario import load_scenario
     from mqshared.resources import controller_variants
     variants = controller_variants()
-    assert {"bc_bounded", "ibsmc_bounded", "pid_bounded", "at2fbc_noadapt", "at2fbc_table1", "bc"} <= set(variants)
+    assert {"bc_bounded", "ibsmc_bounded", "pid_bounded", "gfdtsmc_bounded", "at2fbc_noadapt", "at2fbc_table1",
+            "bc"} <= set(variants)
     assert variants["bc_bounded"][0] == "bc" and variants["at2fbc"] == ("at2fbc", GAINS / "at2fbc.yaml")
     scn, _ = load_scenario(ROOT / "configs" / "scenarios" / "task1_rigid_truth.yaml")
     flown = apply_params(scn, {"controller": "bc_bounded"})

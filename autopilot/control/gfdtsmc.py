@@ -27,6 +27,14 @@ come out negative and c5, c6 positive; the numerators 12 and 8 are the
 parameters. |s|^(m'/n' - 1) is evaluated with |s| floored at s_floor (ours)
 to keep it finite at s = 0; U1 is clamped and the position parts of s3, s4 are
 clipped to +-c4 tilt_max as the implicit tilt bound (as in at2fbc.py).
+For small signals the dynamic law is a lag 1/(eps + alpha) on the static law
+u = -(F + k s)/G with k = eps alpha/(eps + alpha); since s' is the model's, an
+unmodelled force leaves a standing s (no integral action).
+Bounded variant (configs/controllers/gfdtsmc_bounded.yaml; rate_max > 0 and/or
+ki_z, ki_psi > 0; Table 2's form bit for bit when all are 0): the implicit rate
+setpoint r = -(c1 e_f' + c2 e_f + c4 theta)/c3 is clipped to +-rate_max (AT2FBC's
+envelope), so s3 = c3 (theta' - r) and r drops out of s3' while clipped (phi
+alike); s1, s2 gain ki chi, chi the integral of e_z, e_psi clamped to +-chi_max.
 
 Frames NED/FRD. Units SI. Must not: import pymavlink, sockets or clocks, or print.
 """
