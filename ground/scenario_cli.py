@@ -76,6 +76,9 @@ def _fmt_value(v) -> str:
 
 def _run(args) -> int:
     scn, items = load_scenario(scenario_path(args.file))
+    if args.controller not in (None, *CONTROLLERS):     # a variant: its controller with its gains file
+        from ground.campaign import apply_params
+        scn, args.controller = apply_params(scn, {"controller": args.controller}), None
     out = Path(args.out) if args.out else Path("runs") / scn.name
     view = start_view("mq-scenario") if args.view else None      # mq-view's page on this run's vehicle
     try:
@@ -213,7 +216,8 @@ def build_parser() -> argparse.ArgumentParser:
     r.add_argument("--window", type=_window, action="append", default=[], metavar="START:END",
                    help="also report the IAE over START..END s after the mission start (repeatable)")
     r.add_argument("--out", help="output directory (default runs/<scenario name>)")
-    r.add_argument("--controller", choices=CONTROLLERS)
+    r.add_argument("--controller", choices=list(controller_variants()),
+                   help="a controller, or a bundled variant flown with its gains file (bc_bounded, ...)")
     r.add_argument("--estimator", choices=("ekf", "complementary", "truth"))
     r.add_argument("--speedup", type=_speedup, default=0.0, help="times real time; 0 = flat out (default)")
     r.add_argument("--seed", type=_seed)

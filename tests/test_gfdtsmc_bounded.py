@@ -104,3 +104,18 @@ def test_at2fbcs_bounds_alone_do_not_keep_table2s_law_up_after_the_faults():
     assert f.crashed and 15.0 < f.t[-1] < 20.0
     stiff = dataclasses.replace(bounds_only, alpha_ua=200.0, eps_ua=200.0)
     assert not cl.fly("gfdtsmc", gains=stiff, faults=cl.TASK1_FAULTS).crashed
+
+
+def test_mq_scenario_run_flies_a_variant_with_its_gains_file(tmp_path):
+    import json
+
+    from ground.scenario_cli import main as scenario_main
+    from short_scenario import short_scenario
+    path = tmp_path / "s.yaml"
+    path.write_text(short_scenario("short_hover"))
+    out = tmp_path / "run"
+    assert scenario_main(["run", str(path), "--controller", "gfdtsmc_bounded", "--transport", "inprocess",
+                          "--out", str(out), "--no-figures"]) == 0
+    report = json.loads((out / "report.json").read_text())
+    assert report["controller"] == "gfdtsmc" and report["gains"] == str(BOUNDED)
+    assert not report["crashed"] and report["completed"]
