@@ -4,10 +4,14 @@
 # because s' is the nominal model's (F' neglected), so an unmodelled force leaves a standing s
 # (no integral action). Table 2's eps, alpha make k = 5 /s on roll/pitch (AT2FBC's rate loop:
 # 100 /s) and 7.5 /s on z and psi. With AT2FBC's tilt and rate bounds alone (tilt_max 0.12,
-# rate_max 0.17, c4 7.5) it still tips over at 17.7 s in Task 1 (truth, tests/closed_loop.py):
+# rate_max 0.17; c4 6 or 7.5) it still tips over at 17.7 s in Task 1 (truth, tests/closed_loop.py):
 # after the faults the nominal model overstates the thrust by 13 N and the yaw torque by
 # 0.6 N m, psi drifts at -0.5 rad/s, roll and pitch rates reach 0.4-1 rad/s on their weak
-# sides (0.02 N m left) and U1 winds up to its 2.5 m g ceiling. Changed from gfdtsmc.yaml:
+# sides (0.02 N m left) and U1 winds up to its 2.5 m g ceiling. Each change below is needed
+# (same flight): with all of them x 7.86, y 3.77, z 0.33, psi 0.60; rate_max 0: drifts (x 1658);
+# Table 2's eps_ua, alpha_ua: tips over at 18.0 s; Table 2's eps_fa, alpha_fa: z 1.68, psi 2.31;
+# no integrals: z 1.52, psi 2.29. On the EKF (mq-scenario run task1_rigid_ekf --controller
+# gfdtsmc_bounded --transport inprocess --seed N) seeds 1-10 fly, x 7.89-9.76. Changed from gfdtsmc.yaml:
 c_z: 1.0
 c_psi: 1.0
 c_b1: 12.0
