@@ -32,9 +32,10 @@ u = -(F + k s)/G with k = eps alpha/(eps + alpha); since s' is the model's, an
 unmodelled force leaves a standing s (no integral action).
 Bounded variant (configs/controllers/gfdtsmc_bounded.yaml; rate_max > 0 and/or
 ki_z, ki_psi > 0; Table 2's form bit for bit when all are 0): the implicit rate
-setpoint r = -(c1 e_f' + c2 e_f + c4 theta)/c3 is clipped to +-rate_max (AT2FBC's
-envelope), so s3 = c3 (theta' - r) and r drops out of s3' while clipped (phi
-alike); s1, s2 gain ki chi, chi the integral of e_z, e_psi clamped to +-chi_max.
+setpoint r = -(c1 e_f' + c2 e_f + c4 theta)/c3 (its position part as tilt-clipped)
+is clipped to +-rate_max (AT2FBC's envelope), so s3 = c3 (theta' - r) and r drops
+out of s3' while clipped (phi alike); s1, s2 gain ki chi, chi the integral of
+e_z, e_psi clamped to +-chi_max.
 
 Frames NED/FRD. Units SI. Must not: import pymavlink, sockets or clocks, or print.
 """
@@ -79,7 +80,7 @@ class GFDTSMCGains:
     ki_psi: float = gain("GF_KI_PSI", 0.0, 10.0, "1/s^2",
                          "bounded variant: integral of e_psi in s2; 0 = Table 2's form", 0.0)
     chi_max: float = gain("GF_CHI_MAX", 0.0, 100.0, "m s | rad s",
-                          "bounded variant: clamp of those integrals (anti-windup)", 0.0)
+                          "bounded variant: clamp of those integrals (anti-windup; 0 holds them at 0)", 2.0)
 
     def __post_init__(self):
         if self.m_prime >= self.n_prime or self.m_exp >= self.n_exp:
@@ -149,12 +150,12 @@ class GFDTSMC:
         if g.rate_max > 0.0:
             # s3 = c3 (theta' - r), r = -(pt + c4 theta) / c3 the implicit rate setpoint:
             # within +-rate_max as written above; clipped, r is constant and drops out of s3'.
-            for i, part, c_r, rate, torque in ((2, pt, c3, dtheta, u3 / iy + f_theta),
-                                               (3, pp, c7, dphi, u2 / ix + f_phi)):
-                r = -(part + (c4 if i == 2 else c8) * (theta if i == 2 else phi)) / c_r
+            for i, part, c_r, c_a, angle, rate, acc in ((2, pt, c3, c4, theta, dtheta, u3 / iy + f_theta),
+                                                        (3, pp, c7, c8, phi, dphi, u2 / ix + f_phi)):
+                r = -(part + c_a * angle) / c_r
                 if not -g.rate_max < r < g.rate_max:
                     s[i] = c_r * (rate - math.copysign(g.rate_max, r))
-                    ds[i] = c_r * torque
+                    ds[i] = c_r * acc
         gain_u = (-cphi * ctheta / m, 1.0 / iz, c3 / iy, c7 / ix)
         alpha = (g.alpha_fa, g.alpha_fa, g.alpha_ua, g.alpha_ua)
         beta = (g.beta_fa, g.beta_fa, g.beta_ua, g.beta_ua)
