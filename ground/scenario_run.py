@@ -33,7 +33,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ground.connection import Connection
-from ground.errors import GroundError
+from ground.errors import GroundError, Timeout
 from ground.fdi_report import fdi_block, judge_fdi
 from ground.flightlog import REPORT_MESSAGES, extract
 from ground.mission import upload
@@ -156,7 +156,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
             hil = _bound_hil_port(scn, sim)
             ap = _Child("autopilot", [py, "-m", "autopilot", "--hil", f"{LOOPBACK}:{hil}", *vehicle_args], out)
         conn.start_heartbeat()
-        conn.wait_heartbeat(timeout_s=15.0)
+        _await_vehicle(scn, conn, ap)
         upload(conn, items)
         sim.release()
         deadline = time.monotonic() + opts.wall_limit_s
@@ -200,6 +200,22 @@ def _bound_hil_port(scn: Scenario, sim: "_Child") -> int:
         time.sleep(0.01)
     raise GroundError(f"scenario {scn.name}: the sim did not bind its HIL port within {_BIND_WAIT_S:g} s "
                       f"(see {sim.log_path})")
+
+
+def _await_vehicle(scn: Scenario, conn: Connection, ap: "_Child", timeout_s: float = 15.0) -> None:
+    """The vehicle's first HEARTBEAT; a vehicle program that exits meanwhile (a bad gains file,
+    say) is reported with its own last line at once, not as a silent vehicle after ``timeout_s``."""
+    deadline = time.monotonic() + timeout_s
+    while True:
+        try:
+            conn.wait_heartbeat(timeout_s=min(0.25, max(deadline - time.monotonic(), 0.0)))
+            return
+        except Timeout:
+            if ap.proc.poll() is not None:
+                _child_failed(scn, ap)
+            if time.monotonic() >= deadline:
+                raise Timeout(f"no HEARTBEAT from the vehicle within {timeout_s:g} s "
+                              f"(see {ap.log_path})") from None
 
 
 def _child_failed(scn: Scenario, child: "_Child"):

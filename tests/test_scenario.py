@@ -50,6 +50,22 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys):
     assert err.startswith("mq-scenario: ") and err.count("\n") == 1
 
 
+@pytest.mark.parametrize("transport", ["udp", "inprocess"])
+def test_a_gains_file_the_vehicle_refuses_is_its_one_line_at_once(tmp_path, capsys, transport):
+    """The vehicle program exits 2 on a bad gains value: the run says why (its own line), exit
+    2, without waiting out the 15 s HEARTBEAT timeout."""
+    gains = open("configs/controllers/at2fbc.yaml").read()
+    assert "\nc3_phi:" in gains
+    write(tmp_path, "\n".join("c3_phi: -5" if line.startswith("c3_phi:") else line
+                              for line in gains.splitlines()) + "\n", "bad_gains.yaml")
+    path = write(tmp_path, SHORT + "gains: bad_gains.yaml\n")
+    rc = scenario_main(["run", str(path), "--out", str(tmp_path / "out"), "--no-figures",
+                        "--transport", transport])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.count("\n") == 1
+    assert "exited with code 2" in err and "c3_phi: -5.0 is below the minimum" in err
+
+
 def test_schedule_is_on_absolute_sim_time(tmp_path):
     scn, _ = load_scenario(write(tmp_path, SHORT + "plant_changes:\n  - {t_s: 1.0, mass_scale: 1.2}\n"))
     path = write(tmp_path, sim_schedule_yaml(scn), "sched.yaml")
