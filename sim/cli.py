@@ -4,7 +4,7 @@
            [--noise on|off] [--faults PATH] [--model rigid|paper] [--duration S]
            [--init-pos N,E,D] [--init-yaw RAD] [--summary FILE] [--start-on-stdin]
            [--wind-speed M_S] [--wind-dir DEG] [--wind-turb M_S] [--drag-area M2]
-    mq-sim feasibility [--airframe PATH] [--faults PATH | --loss 1=0.95,2=0.95,5=0.5]
+    mq-sim feasibility [--airframe PATH] [--faults PATH | --loss 1=0.95,2=0.95,5=0.5] [--relaxed]
     mq-sim selfcheck [--airframe PATH]
 
 Exit codes: 0 success (feasibility: every configuration feasible); 1 a crash,
@@ -161,10 +161,12 @@ def _feasibility(argv: list[str]) -> int:
     group = p.add_mutually_exclusive_group()
     group.add_argument("--faults", default=None, help="fault schedule YAML: every state it goes through")
     group.add_argument("--loss", default=None, help="e.g. 1=0.95,2=0.95,5=0.5 (motor=beta)")
+    p.add_argument("--relaxed", action="store_true",
+                   help="also answer for a relaxed (spinning) hover; exit 0 if either hover is feasible")
     args = p.parse_args(argv)
     # Imported here: scipy.optimize costs ~0.7 s to import, which every lockstep
     # run (and a scenario's 4 s budget) would otherwise pay at start-up.
-    from sim.feasibility import assess, report_lines
+    from sim.feasibility import assess, assess_relaxed, relaxed_report_lines, report_lines
 
     airframe = load_airframe(args.airframe)
     if args.faults:
@@ -175,8 +177,14 @@ def _feasibility(argv: list[str]) -> int:
     all_ok = True
     for label, losses, mass_scale in states:
         result = assess(airframe, losses, mass_scale)
-        all_ok &= result.feasible
-        print("\n".join(report_lines(result, label)))
+        lines = report_lines(result, label)
+        ok = result.feasible
+        if args.relaxed:
+            relaxed = assess_relaxed(dataclasses.replace(airframe, mass_kg=airframe.mass_kg * mass_scale), losses)
+            lines += relaxed_report_lines(relaxed)
+            ok |= relaxed.feasible
+        all_ok &= ok
+        print("\n".join(lines))
     return 0 if all_ok else 1
 
 

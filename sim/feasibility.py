@@ -21,6 +21,7 @@ import numpy as np
 from scipy.optimize import linprog
 
 from mqshared.airframe import Airframe
+from mqshared.relaxed_hover import SpinTrim, spin_sign, spin_trim, tilt_model
 from sim.physics.rotors import effectiveness_matrix
 
 TOL_NM = 1e-6
@@ -92,4 +93,101 @@ def report_lines(f: Feasibility, label: str) -> list[str]:
     for axis, (lo, hi) in zip(AXES, f.torque_range_nm):
         lines.append(f"  {axis:<5} torque at hover: {lo:+.4f} .. {hi:+.4f} N m")
     lines.append("  hover: FEASIBLE" if f.feasible else f"  hover: INFEASIBLE ({f.reason})")
+    return lines
+
+
+# ---- relaxed hover: spinning about a vertical body z axis (mqshared/relaxed_hover.py) ----
+
+SPIN_LIMIT_RAD_S = 20.0      # the spin rates the estimator is asked to handle (issue 11)
+
+
+@dataclass(frozen=True)
+class SpinPoint:
+    trim: SpinTrim | None
+    total_momentum_z: float      # Iz r + h_z (kg m^2/s): what a tilting torque must precess
+    tilt_rank: int               # controllability rank of (p, q, d_x, d_y), 4 needed
+
+
+@dataclass(frozen=True)
+class RelaxedHover:
+    losses: tuple[float, ...]
+    spin_limit_rad_s: float
+    spin_range_rad_s: tuple[float, float] | None   # r with U1 = m g, U2 = U3 = 0, U4 = k6 r; None: none
+    points: tuple[SpinPoint, ...]
+    best_sign: float                               # +1 / -1: the direction with the smaller |Iz r + h_z|
+
+    @property
+    def feasible(self) -> bool:
+        return any(p.trim is not None and p.tilt_rank == 4 and p.trim.axes for p in self.points)
+
+
+def tilt_rank(airframe: Airframe, spin_rate_rad_s: float, h_z: float, axis: str) -> int:
+    """Rank of the controllability matrix of the 4-state tilt model (torque as the input)."""
+    a5, _ = tilt_model(airframe, spin_rate_rad_s, h_z, axis)
+    a = np.array([row[:4] for row in a5[:4]])
+    b = np.array([row[4] for row in a5[:4]])
+    cols = [b]
+    for _ in range(3):
+        cols.append(a @ cols[-1])
+    return int(np.linalg.matrix_rank(np.column_stack(cols)))
+
+
+def assess_relaxed(airframe: Airframe, losses, spin_limit_rad_s: float = SPIN_LIMIT_RAD_S,
+                   n_points: int = 9) -> RelaxedHover:
+    """Relaxed-hover answer for ``losses``: the spin rates with an equilibrium (LP over the
+    squared speeds), and on ``n_points`` rates in [-limit, limit] the closed-form trim of
+    mqshared/relaxed_hover.py, Iz r + h_z and the tilt subsystem's controllability rank."""
+    k = tuple(1.0 - b for b in losses)
+    w_max_sq = np.square(airframe.rotors.speed_max_rad_s)
+    B = np.array(effectiveness_matrix(airframe, losses)) * w_max_sq
+    weight = airframe.mass_kg * airframe.gravity_m_s2
+    k6 = airframe.angular_drag_n_m_s_rad[2]
+    lo = _lp(B[3], B[:3], [weight, 0.0, 0.0])
+    hi = _lp(-B[3], B[:3], [weight, 0.0, 0.0])
+    spin_range = None if lo is None or hi is None else (lo / k6, -hi / k6)
+    iz = airframe.inertia_kg_m2[2]
+    points = []
+    for j in range(n_points):
+        r = spin_limit_rad_s * (2.0 * j / (n_points - 1) - 1.0)
+        trim = spin_trim(airframe, k, r)
+        if trim is None:
+            points.append(SpinPoint(None, 0.0, 0))
+            continue
+        rank = max((tilt_rank(airframe, r, trim.h_z_kg_m2_s, ax) for ax in trim.axes), default=0)
+        if len(trim.axes) == 2:
+            rank = 4                     # both torques: the tilt is fully actuated at any r
+        points.append(SpinPoint(trim, iz * r + trim.h_z_kg_m2_s, rank))
+    hover = spin_trim(airframe, k, 0.0)
+    best = spin_sign(airframe, hover) if hover is not None else 1.0
+    return RelaxedHover(tuple(float(b) for b in losses), spin_limit_rad_s, spin_range, tuple(points), best)
+
+
+def relaxed_report_lines(f: RelaxedHover) -> list[str]:
+    """A human-readable relaxed-hover report."""
+    lines = [f"  relaxed hover (body spinning at r about a vertical body z axis, |r| <= {f.spin_limit_rad_s:g} rad/s):"]
+    if f.spin_range_rad_s is None:
+        lines.append("    no rotor speeds give U1 = m g with zero roll and pitch torque at any spin rate")
+    else:
+        a, b = f.spin_range_rad_s
+        lines.append(f"    U1 = m g, U2 = U3 = 0 and U4 = k6 r hold for r in [{a:+.1f}, {b:+.1f}] rad/s")
+    lines.append("     r rad/s   W1..W6 rad/s (trim)                  axes   Iz r + h_z  tilt rank")
+    for p in f.points:
+        if p.trim is None:
+            continue
+        t = p.trim
+        w = " ".join(f"{x:6.0f}" for x in t.w_rad_s)
+        lines.append(f"    {t.spin_rate_rad_s:+7.1f}   {w}  {','.join(t.axes) or '-':>11}  {p.total_momentum_z:+8.3f}"
+                     f"   {p.tilt_rank}/4")
+    if f.feasible:
+        ok = [p.trim.spin_rate_rad_s for p in f.points if p.trim is not None and p.tilt_rank == 4]
+        lines.append(f"  relaxed hover: FEASIBLE at r = {', '.join(f'{r:+g}' for r in ok)} rad/s; spin "
+                     f"{'+' if f.best_sign > 0 else '-'}r (FRD): the smaller |Iz r + h_z| to precess")
+    else:
+        a, b = f.spin_range_rad_s or (0.0, 0.0)
+        if f.spin_range_rad_s is not None and (a > f.spin_limit_rad_s or b < -f.spin_limit_rad_s):
+            why = (f"holding yaw needs |r| >= {min(abs(a), abs(b)):.0f} rad/s, where the angular drag k6 r "
+                   f"balances the rotors' yaw torque")
+        else:
+            why = "no torque axis usable both ways, or rank < 4"
+        lines.append(f"  relaxed hover: INFEASIBLE ({why})")
     return lines
