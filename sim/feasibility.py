@@ -191,3 +191,22 @@ def relaxed_report_lines(f: RelaxedHover) -> list[str]:
             why = "no torque axis usable both ways, or rank < 4"
         lines.append(f"  relaxed hover: INFEASIBLE ({why})")
     return lines
+
+
+# Effectiveness patterns the LQR table is designed on: one usable pair per torque axis.
+DESIGN_PATTERNS = {"roll": (1.0, 0.0, 1.0, 0.0, 1.0, 1.0), "pitch": (0.0, 1.0, 0.0, 1.0, 1.0, 1.0)}
+
+
+def lqr_gains(airframe: Airframe, spin_rate_rad_s: float, axis: str, q_rate: float, q_axis: float,
+              r_torque: float) -> tuple[float, ...]:
+    """The continuous LQR gain K (u = -K x) of the tilt model at the relaxed-hover trim of
+    ``spin_rate_rad_s`` with only the ``axis`` pair (the spin controller's table, designed
+    offline: this uses scipy and runs in no flight)."""
+    from scipy.linalg import solve_continuous_are
+
+    trim = spin_trim(airframe, DESIGN_PATTERNS[axis], spin_rate_rad_s)
+    a, b = tilt_model(airframe, spin_rate_rad_s, trim.h_z_kg_m2_s, axis)
+    a, b = np.array(a), np.array(b).reshape(5, 1)
+    q = np.diag([q_rate, q_rate, q_axis, q_axis, 0.0])
+    p = solve_continuous_are(a, b, q, np.array([[r_torque]]))
+    return tuple(float(v) for v in (b.T @ p).ravel() / r_torque)
