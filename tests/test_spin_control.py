@@ -1,4 +1,6 @@
 """The relaxed-hover controller (issue 11) on the rigid plant and truth: rotors lost, the vehicle spins and holds position."""
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -10,7 +12,7 @@ from mqshared.strict_yaml import load_file
 from sim.feasibility import lqr_gains
 from sim.physics.rotors import effectiveness_matrix
 from tests.closed_loop import NOMINAL_AIRFRAME
-from tests.spin_loop import SPIN_GAINS, fly_spin
+from tests.spin_loop import SPIN_GAINS, SensorEstimator, fly_spin
 
 NOMINAL = load_airframe(NOMINAL_AIRFRAME)
 GAINS = load_file(SPIN_GAINS, SpinGains)
@@ -71,3 +73,20 @@ def test_a_step_while_spinning_is_flown_in_the_better_direction_within_3_s():
     assert not f.crashed
     assert f.horizontal_error()[f.window(11.5)].max() < 0.2
     assert f.tilt_deg.max() < GAINS.tilt_max_deg + 1.0
+
+
+@pytest.mark.timeout(120)
+def test_task4_on_the_ekf_and_the_estimate_at_15_rad_s():
+    """Rotors 1+3 lost at 10 s (after the climb) on the sim's sensors and the EKF: the position holds;
+    a second flight spins at 15 rad/s and the estimate keeps attitude and position."""
+    f = fly_spin((1, 3), t_loss_s=10.0, t_switch_s=10.3, t_end_s=25.0, sensors=SensorEstimator("ekf", 1))
+    assert not f.crashed, f.crash_reason
+    late = f.window(15.0)
+    assert f.horizontal_error()[late].max() < 0.5
+    assert np.abs(f.p[late, 2] - f.ref_p[late, 2]).max() < 0.3
+    fast = dataclasses.replace(GAINS, spin_rate_rad_s=15.0)
+    f = fly_spin((1, 3), t_loss_s=10.0, t_switch_s=10.3, t_end_s=25.0, gains=fast, sensors=SensorEstimator("ekf", 2))
+    late = f.window(15.0)
+    assert not f.crashed and f.omega[late, 2] == pytest.approx(15.0, abs=0.3)
+    assert f.att_err_deg[late].max() < 2.0 and f.pos_err_m[late].max() < 0.3
+    assert f.horizontal_error()[late].max() < 0.5
