@@ -15,12 +15,18 @@ with the raw IMU, turns its decisions into operator texts, and decides
   ``mq-sim feasibility`` asks of the true beta; autopilot/fdi/feasibility.py);
   infeasible -> the commander is asked to land (a controlled descent), with
   a CRITICAL text saying why, and a lost peripheral rotor's partner is switched
-  off for the descent (see _transition). A spinning mode (another issue) would plug in here.
+  off for the descent (see _transition);
+- the relaxed hover (issue 11): SPIN, with ``spin_k`` the rotors the vehicle flies
+  (autopilot/control/spin.py), when the vehicle can spin - each LOST peripheral rotor
+  and its partner off leave exactly one peripheral pair and the coaxial pair
+  (mqshared/relaxed_hover.py relaxed_pattern) - and either the verdict is infeasible
+  (instead of LANDING) or a peripheral rotor has been LOST for ``spin_confirm_s`` with
+  no second decision that leaves no pair (_spin_rule says why).
 States: NOMINAL -> SUSPECT (the estimator's innovation jumped beyond
 ``suspect_sigma``: the fault-tolerant gains at once, a window after the fault,
 before any decision; back to NOMINAL after ``suspect_hold_s`` without one) ->
 FAULT (a rotor degraded/lost, hover feasible) -> LANDING (infeasible; latched
-for the flight). A rotor that recovers brings FAULT back
+for the flight) or SPIN (infeasible, relaxed hover possible; latched for the flight). A rotor that recovers brings FAULT back
 to NOMINAL (and the fast gains) only when every rotor is healthy again.
 Every transition is a text (the vehicle sends it as STATUSTEXT; the tlog has it).
 
@@ -38,6 +44,7 @@ from autopilot.fdi.decision import DecisionConfig, RotorDecisions, RotorHealth
 from autopilot.fdi.effectiveness import EffectivenessConfig, EffectivenessEstimate, EffectivenessEstimator
 from autopilot.fdi.feasibility import hover_feasibility
 from mqshared.airframe import N_ROTORS, Airframe
+from mqshared.relaxed_hover import relaxed_pattern
 
 HEALTHY_K = (1.0,) * N_ROTORS
 _OPPOSITE = {0: 2, 2: 0, 1: 3, 3: 1}      # peripheral rotor index -> the one across (1-3, 2-4)
@@ -48,6 +55,7 @@ class FtcState(str, Enum):
     SUSPECT = "suspect"                 # an abrupt residual, no decision yet: fault-tolerant gains
     FAULT = "fault"
     LANDING = "landing"
+    SPIN = "spin"                       # relaxed hover: yaw given up, the body spins (issue 11)
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,6 +69,7 @@ class FaultStatus:
     effectiveness: tuple[float, ...]    # for the allocator (1 = nominal)
     texts: tuple[tuple[Severity, str], ...]
     land: bool                          # ask the commander to land now (once)
+    spin_k: tuple[float, ...] | None = None   # SPIN: the rotors to fly with (0 = off), else None
 
     @property
     def motors_ok(self) -> bool:
@@ -70,9 +79,12 @@ class FaultStatus:
 class FaultManager:
     def __init__(self, airframe: Airframe, period_s: float, active: bool = False,
                  estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
-                 min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0):
+                 min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
+                 relaxed_hover: bool = True, spin_confirm_s: float = 0.3):
         self.airframe = airframe
         self.active = active
+        self._relaxed_hover = relaxed_hover
+        self._spin_confirm_us = round(spin_confirm_s * 1e6)
         self._estimator = EffectivenessEstimator(airframe, period_s, estimator)
         self._decisions = RotorDecisions(decisions)
         self._min_torque_nm = min_torque_nm
@@ -87,6 +99,8 @@ class FaultManager:
         self.status = None
         self._suspect_since = 0
         self._off = set()
+        self._spin_k = None
+        self._lost_since = None          # (time_usec, the LOST peripheral rotors) of the spin rule
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -105,9 +119,10 @@ class FaultManager:
             else:
                 texts.append((Severity.NOTICE, f"Motor {d.motor} healthy again: effectiveness {d.k:.2f}"))
         health = tuple(self._decisions.health)
-        if changes and self.state is not FtcState.LANDING:
+        if changes and self.state not in (FtcState.LANDING, FtcState.SPIN):
             land = self._transition(est, health, texts)
         self._suspicion(est, time_usec, texts)
+        self._spin_rule(time_usec, health, texts)
         if self.state is FtcState.NOMINAL or not self.active:
             eff = HEALTHY_K
         else:
@@ -115,7 +130,8 @@ class FaultManager:
             if self.state is FtcState.LANDING:
                 eff = tuple(0.0 if i in self._off else e for i, e in enumerate(eff))
         gain_set = "fault" if self.active and self.state is not FtcState.NOMINAL else "healthy"
-        self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active)
+        spin_k = self._spin_k if self.active else None
+        self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active, spin_k)
         return self.status
 
     def _suspicion(self, est, time_usec: int, texts) -> None:
@@ -128,6 +144,36 @@ class FaultManager:
             texts.append((Severity.NOTICE, "FTC: no rotor fault confirmed: nominal gains"
                           if self.active else "FTC: no rotor fault confirmed"))
 
+    def _spin_rule(self, time_usec: int, health, texts) -> None:
+        """The relaxed hover for a LOST peripheral rotor (k_hat below k_lost, 25 %): once the same
+        LOST set has held ``spin_confirm_s``, spin if it leaves exactly one pair (each lost rotor's
+        partner off). The wait lets a second rotor's decision arrive (Task 1's rotors 1 and 2 are
+        decided within ~0.1 s of each other: no pair is left, the yaw-holding fault gains fly on).
+        Why not trust the yaw-holding verdict alone: a lost rotor's k_hat is ~0.05 (the estimator's
+        accuracy), which "offers" 0.02 N m the verdict passes and no controller can use; and with
+        rotors 1 and 3 lost together the roll signature cancels, so rotor 1 is seen only ~15 s later."""
+        if not (self._relaxed_hover and self.active) or self.state in (FtcState.LANDING, FtcState.SPIN):
+            return
+        lost = tuple(i for i, h in enumerate(health[:4]) if h is RotorHealth.LOST)
+        if not lost:
+            self._lost_since = None
+            return
+        if self._lost_since is None or self._lost_since[1] != lost:
+            self._lost_since = (time_usec, lost)
+            return
+        if time_usec - self._lost_since[0] < self._spin_confirm_us:
+            return
+        k = relaxed_pattern(self.airframe, [i for i, h in enumerate(health) if h is RotorHealth.LOST])
+        self._lost_since = (time_usec + 10**12, lost)       # judged once per LOST set
+        if k is not None:
+            self._enter_spin(k, f"motor {', '.join(str(i + 1) for i in lost)} lost", texts)
+
+    def _enter_spin(self, k, why: str, texts) -> None:
+        self.state, self._spin_k = FtcState.SPIN, k
+        off = ", ".join(str(i + 1) for i, v in enumerate(k) if v == 0.0)
+        texts.append((Severity.CRITICAL, ("FTC: relaxed hover: " if self.active else "FTC: monitor only: ")
+                      + f"{why}: spinning with rotors {off} off"))
+
     def _transition(self, est, health, texts) -> bool:
         faulty = any(h is not RotorHealth.HEALTHY for h in health)
         if not faulty:
@@ -137,6 +183,12 @@ class FaultManager:
                               if self.active else "FTC: every rotor healthy"))
             return False
         verdict = hover_feasibility(self.airframe, est.k, est.mass_factor, self._min_torque_nm)
+        if not verdict.feasible and self._relaxed_hover:
+            lost = [i for i, h in enumerate(health) if h is RotorHealth.LOST]
+            k = relaxed_pattern(self.airframe, lost)
+            if k is not None:
+                self._enter_spin(k, f"hover infeasible ({verdict.reason})", texts)
+                return False
         if not verdict.feasible:
             self.state = FtcState.LANDING
             # A lost peripheral rotor leaves its axis' torque one way only: its partner across

@@ -16,6 +16,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 
 from autopilot.control import CONTROLLERS, gains_class
+from autopilot.control.spin import SpinGains
 from autopilot.estimation import ESTIMATORS, EstimatorConfig
 from autopilot.navigation import FlightParams
 from mqshared.airframe import Airframe, load_airframe
@@ -67,6 +68,7 @@ class VehicleSettings:
     autostart_at_s: float | None = None   # arm + start the mission at this sim time
     ftc: bool = False               # active fault tolerance (autopilot/fault_manager.py); off: monitor only
     healthy_gains: object = None    # the gains flown while every rotor is healthy (ftc); None = ``gains``
+    spin_gains: object = None       # the relaxed-hover controller's (ftc; configs/controllers/spin.yaml)
 
 
 def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airframe: str | None = None,
@@ -89,7 +91,8 @@ def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airfram
         flight=load_flight_params(flight),
         estimator_config=load_estimator_config(estimator_config),
         rate_hz=rate_hz, autostart_at_s=autostart_at_s, ftc=ftc,
-        healthy_gains=_healthy_gains(controller, healthy_gains) if ftc else None)
+        healthy_gains=_healthy_gains(controller, healthy_gains) if ftc else None,
+        spin_gains=load_file(config_path("controllers", "spin.yaml"), SpinGains) if ftc else None)
 
 
 def _healthy_gains(controller: str, path: str | None):

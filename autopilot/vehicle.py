@@ -35,9 +35,11 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from autopilot.allocation import Allocator
+from autopilot.allocation.spin import SpinAllocator
 from autopilot.commander import Commander, EventKind
 from autopilot.commander_types import MissionState, Severity
 from autopilot.control import make_controller
+from autopilot.control.spin import SpinController
 from autopilot.estimation import make_estimator
 from autopilot.fault_manager import FaultManager
 from autopilot.flight_commands import register_flight_commands
@@ -53,6 +55,7 @@ from autopilot.link.fdi_telemetry import effectiveness_messages
 from autopilot.topics import FlightMode, LandedState, MotorCommand
 from autopilot.tuning import vehicle_params
 from mqshared.hil_codec import Framer
+from mqshared.relaxed_hover import spin_trim
 from mqshared.mavlink_ids import AUTOPILOT_COMPONENT, SYSTEM_ID, mavlink
 from mqshared.udp_link import parse_datagram
 
@@ -103,6 +106,7 @@ class Vehicle:
         self._set_saturation = getattr(self.controller, "set_saturation", None) if s.ftc else None
         self._next_eff_us = 0
         self._fdi = None
+        self._spin = None               # (SpinController, SpinAllocator) once the fault manager says SPIN
         self.params = vehicle_params(self.controller, self.commander, self.estimator)
         missions = MissionServer(SYSTEM_ID, AUTOPILOT_COMPONENT, validator=self._validate_mission,
                                  on_change=self._mission_changed, on_set_current=self._set_current)
@@ -215,7 +219,8 @@ class Vehicle:
         answer(self._last_answer)
         # The sim steps on that answer; the controller's learning for the next step
         # (AT2FBC's adaptive laws) runs meanwhile instead of before it.
-        self.controller.adapt()
+        if self._spin is None:
+            self.controller.adapt()
         if self._out is not None:
             self._after_step(time_usec, box, now_wall_s)
 
@@ -228,10 +233,11 @@ class Vehicle:
         self._out = out
         flying = out.armed and not out.idle
         if flying:
+            ctl, allocator = self._spin or (self.controller, self.allocator)
             if not self._flying:
-                self.controller.reset()
-            self._wrench = self.controller.update(t_s, dt_s, estimate, out.reference)
-            alloc = self.allocator.allocate(self._wrench)
+                ctl.reset() if self._spin is None else ctl.reset(estimate.omega_B_rad_s[2])
+            self._wrench = ctl.update(t_s, dt_s, estimate, out.reference)
+            alloc = allocator.allocate(self._wrench)
             self._motors = alloc.normalized
             if self._set_saturation is not None:
                 self._set_saturation(alloc.unallocated)
@@ -256,11 +262,30 @@ class Vehicle:
             result = c.land()
             if not result.ok:
                 c.note(f"FTC: landing refused: {result.reason}", Severity.CRITICAL)
+        if fdi.spin_k is not None and self._spin is None:
+            self._engage_spin(fdi.spin_k)
         if self.settings.ftc:
             if fdi.gain_set != self._gain_set:
                 self._gain_set = fdi.gain_set
                 self.controller.set_gains(self._gain_sets[fdi.gain_set])
             self.allocator.set_effectiveness(fdi.effectiveness)
+
+    def _engage_spin(self, k) -> None:
+        """The relaxed hover from this step on (issue 11): the spin cascade and its allocation fly
+        with the rotors ``k`` (0 = off); the commander's mode and plan go on, yaw references ignored."""
+        s = self.settings
+        alloc = SpinAllocator(s.airframe, k, spin_trim(s.airframe, k, 0.0).axes[0])
+        ctl = SpinController(s.airframe, s.spin_gains, k, alloc.torque_max_nm)
+        ctl.reset(self._estimate.omega_B_rad_s[2] if self._estimate is not None else 0.0)
+        self._spin = (ctl, alloc)
+        self.commander.note(f"Relaxed hover: spinning at {ctl.spin_rate_cmd_rad_s:+g} rad/s on the {ctl.axis} "
+                            "pair; yaw references ignored", Severity.CRITICAL)
+
+    def _reported_mode(self, mode: FlightMode) -> FlightMode:
+        """SPIN while spinning and holding or flying the mission (LAND and RTL show as themselves)."""
+        if self._spin is not None and mode in (FlightMode.HOLD, FlightMode.TAKEOFF, FlightMode.MISSION):
+            return FlightMode.SPIN
+        return mode
 
     def _autostart(self, t_s: float) -> None:
         """Scenario runs: arm and start the stored mission at an exact sim time."""
@@ -290,6 +315,7 @@ class Vehicle:
         self.estimator.reset()
         self.fault_manager.reset()
         self._fdi = None
+        self._spin = None
         self._next_eff_us = 0
         if self._gain_set != "healthy":
             self._gain_set = "healthy"
@@ -334,7 +360,7 @@ class Vehicle:
         ref = out.reference
         origin = self.estimator.origin
         return VehicleSnapshot(
-            time_usec=time_usec, mode=out.mode, armed=out.armed,
+            time_usec=time_usec, mode=self._reported_mode(out.mode), armed=out.armed,
             landed_state=out.landed_state, hil_connected=self._hil_connected,
             gps_fix=origin is not None, estimator_ok=bool(est is not None and est.valid), gps=self._gps,
             estimator_health=self._estimator_health() if self._estimator_health is not None else None,
@@ -416,7 +442,7 @@ class Vehicle:
         """What HEARTBEAT and SYS_STATUS say right now, between control steps too."""
         c, hil = self.commander, self._hil_connected
         ok = hil and self.estimator.ready
-        return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=c.mode, armed=c.armed,
+        return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=self._reported_mode(c.mode), armed=c.armed,
                                landed_state=c.landed_state, hil_connected=hil,
                                gps_fix=hil and self.estimator.origin is not None, estimator_ok=ok,
                                prearm_ok=ok, motors_ok=self._fdi is None or self._fdi.motors_ok)

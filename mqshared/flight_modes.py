@@ -64,6 +64,11 @@ MODES: tuple[ModeSpec, ...] = (
           armable=False),
     _mode("RTL", px4.SUB_RTL, "SAFE_RECOVERY", Plan.RTL, "climb, fly home, land",
           armable=False, airborne_only=True),
+    # Reported, never entered by the commander: the fault manager's relaxed hover (issue 11) while
+    # the commander holds or flies its mission (its own plan goes on, yaw references ignored);
+    # LAND and RTL show as themselves while spinning.
+    _mode("SPIN", px4.SUB_SPIN, None, Plan.HOLD, "relaxed hover after a rotor loss: spinning, yaw given up",
+          armable=False, gcs_selectable=False),
 )
 
 

@@ -13,6 +13,9 @@ from __future__ import annotations
 MAIN_MANUAL, MAIN_ALTCTL, MAIN_POSCTL, MAIN_AUTO = 1, 2, 3, 4
 MAIN_ACRO, MAIN_OFFBOARD, MAIN_STABILIZED = 5, 6, 7
 SUB_READY, SUB_TAKEOFF, SUB_LOITER, SUB_MISSION, SUB_RTL, SUB_LAND = 1, 2, 3, 4, 5, 6
+# Ours, not PX4's: the relaxed (spinning) hover of issue 11, an AUTO sub-mode above PX4's last
+# (AUTO_VTOL_TAKEOFF = 10), so that no PX4 mode is misread for it.
+SUB_SPIN = 16
 
 _MAIN_SHIFT, _SUB_SHIFT, _BYTE = 16, 24, 0xFF
 

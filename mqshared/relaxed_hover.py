@@ -117,3 +117,17 @@ def tilt_model(airframe: Airframe, spin_rate_rad_s: float, h_z: float, axis: str
     B = (0.0, 0.0, 0.0, 0.0, 1.0 / tau)
     return A, B
 
+
+
+def relaxed_pattern(airframe: Airframe, lost) -> tuple[float, ...] | None:
+    """The rotors a relaxed hover flies with when rotors ``lost`` (indices 0..5) are gone: each lost
+    peripheral rotor and its partner across off (0), the rest on (1); None unless exactly one
+    peripheral pair is left and the coaxial pair can hold the equilibrium (a lost coaxial rotor:
+    None, see sim/feasibility.py)."""
+    off = set(lost)
+    for a, b in PAIRS:
+        if a in off or b in off:
+            off |= {a, b}
+    k = tuple(0.0 if i in off else 1.0 for i in range(N_ROTORS))
+    trim = spin_trim(airframe, k, 0.0)
+    return k if trim is not None and len(trim.axes) == 1 else None

@@ -35,13 +35,14 @@ def test_link_encodings_are_the_table():
         mode = FlightMode[row.name]
         assert link_modes.custom_mode(mode) == (row.px4_main << 16) | (row.px4_sub << 24)
         assert link_modes.mode_from_custom_mode(row.custom_mode) is mode
-        std = getattr(mavlink, "MAV_STANDARD_MODE_" + row.standard)
-        assert link_modes.decode_standard_mode(float(std)).mode is mode
+        if row.standard is not None:
+            std = getattr(mavlink, "MAV_STANDARD_MODE_" + row.standard)
+            assert link_modes.decode_standard_mode(float(std)).mode is mode
         assert link_modes.decode_set_mode(float(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED),
                                           row.px4_main, row.px4_sub).mode is mode
     listed = link_modes.available_modes_messages(0)
     assert [m.mode_name for m in listed] == [row.name for row in fm.MODES]
-    assert all(m.properties == 0 for m in listed)          # every row today is selectable
+    assert [m.properties == 0 for m in listed] == [row.gcs_selectable for row in fm.MODES]
 
 
 def test_ground_names_and_choices_are_the_table(monkeypatch):
@@ -58,6 +59,9 @@ def test_commander_arming_and_entry_rules_are_the_table(row):
     mode = FlightMode[row.name]
     entered = c.set_mode(mode)
     assert entered.ok is (row.gcs_selectable and not row.needs_mission), entered
+    if not row.gcs_selectable:          # entered by the autopilot only (SPIN): nothing more to ask
+        assert "not selectable" in entered.reason
+        return
     if not entered.ok:
         assert c.set_mission(MISSION).ok and c.set_mode(mode).ok
     assert c.arm().ok is row.armable
@@ -75,7 +79,7 @@ def test_the_table_refuses_duplicates():
         fm.check_table(fm.MODES + (twin,))
 
 
-# A copy of the table with two rows more: CIRCLE (selectable) and SPIN (entered by the autopilot
+# A copy of the table with two rows more: CIRCLE (selectable) and INTERNAL (entered by the autopilot
 # only). Patched before anything reads the table, in a fresh interpreter.
 _PROBE = """
 import dataclasses, json
@@ -83,7 +87,7 @@ import mqshared.flight_modes as fm
 hold = fm.MODES[0]
 fm.MODES = fm.check_table(fm.MODES + (
     dataclasses.replace(hold, name="CIRCLE", px4_sub=201, standard=None, summary="circle"),
-    dataclasses.replace(hold, name="SPIN", px4_sub=200, standard=None, summary="spin",
+    dataclasses.replace(hold, name="INTERNAL", px4_sub=200, standard=None, summary="internal",
                         gcs_selectable=False, armable=False)))
 from autopilot.commander import Commander
 from autopilot.link import modes as link
@@ -98,7 +102,7 @@ out = {"members": [m.name for m in FlightMode],
        "ground_name": ground.name(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, (4 << 16) | (200 << 24)),
        "settable": list(ground.SETTABLE)}
 c = Commander(FlightParams(), GeoOrigin(47.0, 8.0, 400.0), 24.0)
-out["set_spin"] = c.set_mode(FlightMode.SPIN).reason
+out["set_internal"] = c.set_mode(FlightMode.INTERNAL).reason
 out["set_circle"] = c.set_mode(FlightMode.CIRCLE).ok
 out["help"] = cli.build_parser().format_help()
 print(json.dumps(out))
@@ -111,9 +115,9 @@ def test_a_row_added_to_a_copy_of_the_table_shows_up_everywhere():
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)
     base = [row.name for row in fm.MODES]
-    assert out["members"] == base + ["CIRCLE", "SPIN"]
-    assert out["available"][-2:] == [["CIRCLE", 0], ["SPIN", mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE]]
-    assert out["decoded"] == "SPIN" and out["ground_name"] == "SPIN"
-    assert out["settable"] == base + ["CIRCLE"]
-    assert "not selectable" in out["set_spin"] and out["set_circle"] is True
+    assert out["members"] == base + ["CIRCLE", "INTERNAL"]
+    assert out["available"][-2:] == [["CIRCLE", 0], ["INTERNAL", mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE]]
+    assert out["decoded"] == "INTERNAL" and out["ground_name"] == "INTERNAL"
+    assert out["settable"] == [r.name for r in fm.MODES if r.gcs_selectable] + ["CIRCLE"]
+    assert "not selectable" in out["set_internal"] and out["set_circle"] is True
     assert "set a mode: HOLD, TAKEOFF, MISSION, LAND, RTL, CIRCLE\n" in out["help"]

@@ -1,7 +1,8 @@
 """Relaxed-hover control: the thrust axis held while the body spins (rotors 1+3 or 2+4 lost, or one).
 
 Owns: SpinGains and SpinController, a pure cascade for the spinning mode (issue 11):
-- outer loop: a PID on the NED position error (integrating only near the setpoint) (the yaw reference is ignored) gives a
+- outer loop: a PID on the NED position error (x, y integrating only near the setpoint; z
+  always, so that thrust falls below the land detector's threshold after touchdown) (the yaw reference is ignored) gives a
   desired acceleration a_des; the desired thrust axis is n_des = f / |f| with
   f = g e_z - a_des (thrust pushes along -z_B: m a = -U1 z_B + m g e_z), its horizontal
   part limited to tilt_max; the collective U1 = m f_z / cos(tilt) holds the altitude;
@@ -70,7 +71,7 @@ class SpinGains:
     z_kd: float = _g(0.0, 100.0)
     z_ki: float = _g(0.0, 100.0)
     integral_limit_m_s: float = _g(0.0, 100.0)    # |ki * integral| bound per axis, m/s^2
-    integral_zone_m: float = _g(0.0, 100.0)       # integrate only while |error| is below this
+    integral_zone_m: float = _g(0.0, 100.0)       # x, y integrate only while |error| is below this
     tilt_max_deg: float = _g(1.0, 45.0)
     weights: LqrWeights
     table: tuple[LqrRow, ...]
@@ -136,7 +137,7 @@ class SpinController:
                                           (gn.z_kp, gn.z_kd, gn.z_ki))):
             e = est.p_W_m[j] - ref.p_W_m[j]
             de = est.v_W_m_s[j] - ref.v_W_m_s[j]
-            if ki > 0.0 and -gn.integral_zone_m < e < gn.integral_zone_m:
+            if ki > 0.0 and (j == 2 or -gn.integral_zone_m < e < gn.integral_zone_m):
                 lim = gn.integral_limit_m_s / ki
                 v = self._i[j] + e * dt_s
                 self._i[j] = lim if v > lim else -lim if v < -lim else v

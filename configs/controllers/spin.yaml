@@ -9,8 +9,8 @@ xy_kd: 1.6
 xy_ki: 0.1
 z_kp: 2.0
 z_kd: 2.5
-z_ki: 0.3
-integral_limit_m_s: 1.0
+z_ki: 1.0                   # touchdown: the land reference 0.5 m below home lowers thrust in ~2 s
+integral_limit_m_s: 2.0
 integral_zone_m: 0.3
 tilt_max_deg: 10.0
 weights:

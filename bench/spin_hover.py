@@ -1,0 +1,70 @@
+"""The relaxed-hover figures of the README (issue 11), measured in process on the rigid plant.
+
+    .venv/bin/python bench/spin_hover.py
+
+Flies tests/spin_loop.py's loop (AT2FBC until the switch, then the spin controller; the
+pattern is given, not estimated): rotors lost in hover on truth and on the EKF, a 2 m
+step while spinning in either direction, and the estimate at 10, 15 and 20 rad/s.
+Prints one line per flight; the window starts 5 s after the loss.
+"""
+from __future__ import annotations
+
+import dataclasses
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+from autopilot.control.spin import SpinController, SpinGains  # noqa: E402
+from autopilot.topics import Reference  # noqa: E402
+from mqshared.strict_yaml import load_file  # noqa: E402
+from tests.spin_loop import SPIN_GAINS, SensorEstimator, fly_spin  # noqa: E402
+
+GAINS = load_file(SPIN_GAINS, SpinGains)
+
+
+def summary(label, f, t0):
+    w = f.window(t0)
+    h = f.horizontal_error()[w].max()
+    z = np.abs(f.p[w, 2] - f.ref_p[w, 2]).max()
+    print(f"{label}: crashed {f.crashed}, spin {f.omega[-1, 2]:+.2f} rad/s, max horizontal error {h:.3f} m, "
+          f"max altitude error {z:.3f} m, max tilt {f.tilt_deg[w].max():.2f} deg, "
+          f"estimate: attitude <= {f.att_err_deg[w].max():.2f} deg, position <= {f.pos_err_m[w].max():.3f} m")
+
+
+def step_ref(t):
+    return Reference(round(t * 1e6), (0.0, 0.0, -3.0) if t < 8.0 else (2.0, 0.0, -3.0),
+                     (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0)
+
+
+def main() -> None:
+    for lost in ((1, 3), (2, 4), (1,)):
+        name = "+".join(map(str, lost))
+        summary(f"truth, rotor(s) {name} lost at 2 s", fly_spin(lost, 2.0, 2.3, 20.0), 7.0)
+        summary(f"ekf seed 1, rotor(s) {name} lost at 10 s",
+                fly_spin(lost, 10.0, 10.3, 30.0, sensors=SensorEstimator("ekf", 1)), 15.0)
+    for rate in (15.0, 20.0):
+        g = dataclasses.replace(GAINS, spin_rate_rad_s=rate)
+        summary(f"ekf seed 2, rotors 1+3 lost, spin {rate:g} rad/s",
+                fly_spin((1, 3), 10.0, 10.3, 30.0, gains=g, sensors=SensorEstimator("ekf", 2)), 15.0)
+    orig = SpinController.__init__
+    for sign in (1.0, -1.0):
+        def init(self, *a, _s=sign, **k):
+            orig(self, *a, **k)
+            self.spin_rate_cmd_rad_s = _s * abs(self.spin_rate_cmd_rad_s)
+        SpinController.__init__ = init
+        f = fly_spin((1, 3), 2.0, 2.3, 25.0, reference=step_ref)
+        he = f.horizontal_error()
+        out = np.nonzero((he > 0.2) & (f.t >= 8.0))[0]
+        settle = ("never (to the end)" if out.size and out[-1] == len(f.t) - 1
+                  else f"after {f.t[out[-1]] - 8.0 if out.size else 0.0:.2f} s")
+        print(f"truth, rotors 1+3 lost, 2 m step at 8 s, spin {sign * GAINS.spin_rate_rad_s:+g} rad/s: "
+              f"within 0.2 m {settle}, max error from 2 s after the step {he[f.t >= 10.0].max():.3f} m")
+    SpinController.__init__ = orig
+
+
+if __name__ == "__main__":
+    main()

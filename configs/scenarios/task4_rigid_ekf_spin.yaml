@@ -1,0 +1,22 @@
+# Task 4 flown as a real vehicle can (issue 11): rotors 1 and 3 lost at 30 s; the FDI decides
+# them lost, yaw-holding hover is infeasible (no roll torque), and the fault manager (--ftc)
+# switches to the relaxed hover: the body spins at +10 rad/s and the remaining pitch pair
+# steers the thrust axis (autopilot/control/spin.py). Then the mission lands and disarms.
+name: task4_rigid_ekf_spin
+description: "Task 4 with the relaxed hover: rotors 1 and 3 lost at 30 s, the vehicle spins, holds and lands; rigid plant, EKF"
+mission: ../missions/task4_hold_land.yaml
+duration_s: 50.0
+run_s: 65.0
+controller: at2fbc
+estimator: ekf
+ftc: true
+model: rigid
+noise: true
+seed: 1
+initial_yaw_rad: -0.8
+faults:
+  - {t_s: 30.0, motor: 1, loss: 1.0}
+  - {t_s: 30.0, motor: 3, loss: 1.0}
+expectations:
+  no_crash: true
+  mission_completed: true
