@@ -86,6 +86,11 @@ class Expectations:
     # and no false alarm; null = not judged
     fdi_max_delay_s: float | None = field(default=None, metadata={"min": 0.0})
     fdi_max_error: float | None = field(default=None, metadata={"min": 0.0, "max": 1.0})
+    # max_error and max_error_min judged from this time (s after the mission start) to the end
+    # of the window instead of over all of it (e.g. 5 s after a fault); null = the whole window
+    max_error_from_s: float | None = field(default=None, metadata={"min": 0.0})
+    # the vehicle said "Disarmed: landed" (its land detector, after the mission's landing)
+    landed_and_disarmed: bool = False
 
 
 @dataclass(frozen=True)

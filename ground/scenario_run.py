@@ -260,7 +260,13 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     reached = {seq for _, seq in log.items_reached}
     completed = len(items) > 0 and (len(items) - 1) in reached
     crashed = bool(summary["crashed"])
-    checks = judge(scn.expectations, result["iae"], result["max_abs_error"], crashed, completed)
+    exp = scn.expectations
+    late = (result["max_abs_error"] if exp.max_error_from_s is None
+            else iae_from_log(log, t0 + exp.max_error_from_s, scn.duration_s - exp.max_error_from_s)["max_abs_error"])
+    checks = judge(exp, result["iae"], late, crashed, completed)
+    if exp.landed_and_disarmed:
+        disarmed = any(text.startswith("Disarmed: landed") for _, text in log.events)
+        checks.append({"name": "landed_and_disarmed", "limit": True, "value": disarmed, "passed": disarmed})
     fdi = fdi_block(log, t0)
     checks += judge_fdi(fdi, scn.expectations.fdi_max_delay_s, scn.expectations.fdi_max_error)
     report = {

@@ -1,0 +1,30 @@
+# The truth-estimator variant of task4_rigid_ekf_spin.yaml. Measured 2026-12-20: with exact state
+# nothing excites roll after the symmetric loss, the FDI decides nothing, the relaxed hover never
+# engages and the yaw-holding controller holds exactly (x, y errors 0, as task4_rigid_truth): this
+# pins that the mode needs a decision. The EKF scenario is the real test.
+# Task 4 flown as a real vehicle can (issue 11): rotors 1 and 3 lost at 30 s; the FDI decides
+# them lost, yaw-holding hover is infeasible (no roll torque), and the fault manager (--ftc)
+# switches to the relaxed hover: the body spins at +10 rad/s and the remaining pitch pair
+# steers the thrust axis (autopilot/control/spin.py). Then the mission lands and disarms.
+name: task4_rigid_truth_spin
+description: "Task 4 with the relaxed hover: rotors 1 and 3 lost at 30 s, the vehicle spins, holds and lands; rigid plant, truth estimator (the FDI on the noisy IMU)"
+mission: ../missions/task4_hold_land.yaml
+duration_s: 50.0
+run_s: 65.0
+controller: at2fbc
+estimator: truth
+ftc: true
+model: rigid
+noise: true
+seed: 1
+initial_yaw_rad: -0.8
+faults:
+  - {t_s: 30.0, motor: 1, loss: 1.0}
+  - {t_s: 30.0, motor: 3, loss: 1.0}
+expectations:   # issue 11's done-when: from 5 s after the loss, |x|, |y| < 0.35 m (so the horizontal
+  # error is < 0.5 m), |z| < 0.3 m; the mission's landing is reached and the vehicle disarms.
+  no_crash: true
+  mission_completed: true
+  max_error_from_s: 35.0
+  max_error: {x: 0.35, y: 0.35, z: 0.3}
+  landed_and_disarmed: true
