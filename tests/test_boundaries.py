@@ -126,6 +126,7 @@ def test_checker_sees_a_violation(tmp_path):
 # or text of theirs refers to the plant's faults, the schedule or the sim's parameters.
 FDI_FILES = ("autopilot/fdi", "autopilot/fault_manager.py")
 FDI_IMPORTS = {"__future__", "math", "dataclasses", "enum", "itertools", "mqshared.airframe",
+               "mqshared.relaxed_hover",         # the relaxed-hover physics of the nominal airframe (issue 11)
                "autopilot.commander_types", "autopilot.fdi", "autopilot.fdi.decision",
                "autopilot.fdi.effectiveness", "autopilot.fdi.feasibility"}
 FDI_FORBIDDEN = ("SIM_", "set_loss", "losses", "schedule", "FaultEvent", "PlantChange", "truth",

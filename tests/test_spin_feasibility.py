@@ -58,3 +58,11 @@ def test_cli_relaxed_answer_changes_the_exit_status_only_when_asked(capsys):
     out = capsys.readouterr().out
     assert "hover: INFEASIBLE (no roll torque)" in out and "relaxed hover: FEASIBLE" in out
     assert main(["feasibility", "--loss", "5=1", "--relaxed"]) == 1
+
+
+def test_the_relaxed_pattern_switches_partners_off_and_refuses_what_cannot_spin():
+    from mqshared.relaxed_hover import relaxed_pattern
+    assert relaxed_pattern(AF, [0]) == (0.0, 1.0, 0.0, 1.0, 1.0, 1.0)        # rotor 1: 3 off too
+    assert relaxed_pattern(AF, [1, 3]) == (1.0, 0.0, 1.0, 0.0, 1.0, 1.0)
+    assert relaxed_pattern(AF, [0, 1]) is None        # Task 1's rotors 1 and 2 (or 0.97 each): no pair left
+    assert relaxed_pattern(AF, [4]) is None and relaxed_pattern(AF, []) is None

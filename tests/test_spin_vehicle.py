@@ -1,0 +1,93 @@
+"""The relaxed hover through the vehicle (issue 11): sim and vehicle in one process, EKF on noisy
+sensors, --ftc. Rotors 1 and 3 are lost in hover; the FDI decides, the fault manager enters SPIN,
+the vehicle spins and holds, HEARTBEAT says SPIN, and LAND then lands and disarms while spinning."""
+import dataclasses
+
+import numpy as np
+import pytest
+
+from autopilot.settings import load_settings
+from autopilot.vehicle import Vehicle
+from ground.missions_format import load_mission
+from ground.statustext import TextAssembler
+from mqshared.airframe import load_airframe
+from mqshared.flight_modes import MODES
+from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.resources import config_path
+from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
+from sim.config import load_sim_config
+from sim.faults import FaultEvent, FaultSchedule
+from sim.link.codec import Encoder, split_actuator_controls
+
+START_S, LOSS_S, LAND_S = 3.0, 13.0, 21.0
+SPIN_MODE = next(m.custom_mode for m in MODES if m.name == "SPIN")
+LAND_MODE = next(m.custom_mode for m in MODES if m.name == "LAND")
+
+
+def _wire(items):
+    f32 = np.float32
+    return tuple(dataclasses.replace(it, param1=float(f32(it.param1)), param2=float(f32(it.param2)),
+                                     param3=float(f32(it.param3)), param4=float(f32(it.param4)),
+                                     z=float(f32(it.z))) for it in items)
+
+
+def fly():
+    schedule = FaultSchedule((FaultEvent(LOSS_S, 1, 1.0), FaultEvent(LOSS_S, 3, 1.0)))
+    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
+                           schedule, 1, True)
+    vehicle = Vehicle(load_settings("at2fbc", "ekf", autostart_at_s=START_S, ftc=True))
+    assert vehicle.commander.set_mission(_wire(load_mission(config_path("missions", "task4_hold.yaml")))).ok
+    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
+    parser = mavlink.MAVLink(None)
+    parser.robust_parsing = True
+    assembler, texts, beats, rows = TextAssembler(), [], [], []
+    landing = False
+    while sim.time_usec * 1e-6 <= LAND_S + 20.0:
+        truth, reading, gps = sim.sense()
+        parts = [enc.hil_sensor(reading)] + ([enc.hil_gps(gps)] if gps is not None else [])
+        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
+        box = vehicle.on_hil_datagram(b"".join(parts), 0.0)
+        t = sim.time_usec * 1e-6
+        for frame in box.gcs:
+            for msg in parser.parse_buffer(frame) or []:
+                if msg.get_type() == "STATUSTEXT":
+                    text = assembler.feed(msg)
+                    if text is not None:
+                        texts.append(text)
+                elif msg.get_type() == "HEARTBEAT":
+                    beats.append((t, msg.custom_mode, bool(msg.base_mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
+        rows.append((t, *truth.p_W_m, truth.omega_B_rad_s[2]))
+        if not landing and t >= LAND_S:
+            landing = True
+            assert vehicle.commander.land().ok
+        _, _, controls, mode = split_actuator_controls(box.hil[0])[0][0]
+        sim.advance(sim.command_from_controls(controls[:6], bool(mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
+        if landing and not vehicle.commander.armed:
+            break
+    return vehicle, texts, beats, np.array(rows), sim
+
+
+@pytest.fixture(scope="module")
+def flight():
+    return fly()
+
+
+def test_the_vehicle_spins_holds_and_says_so(flight):
+    vehicle, texts, beats, rows, sim = flight
+    assert not sim.plant.crashed
+    assert any(t.startswith("FTC: relaxed hover:") for t in texts), texts
+    assert sum(t.startswith("Relaxed hover: spinning at +10 rad/s") and "yaw references ignored" in t
+               for t in texts) == 1
+    held = (rows[:, 0] >= LOSS_S + 5.0) & (rows[:, 0] < LAND_S)
+    assert np.hypot(rows[held, 1], rows[held, 2]).max() < 0.5
+    assert np.abs(rows[held, 3] + 3.0).max() < 0.3
+    assert rows[held, 4] == pytest.approx(10.0, abs=0.5)
+    modes = {m for t, m, armed in beats if LOSS_S + 1.0 < t < LAND_S and armed}
+    assert modes == {SPIN_MODE}
+
+
+def test_land_while_spinning_shows_land_touches_down_and_disarms(flight):
+    vehicle, texts, beats, rows, sim = flight
+    assert {m for t, m, armed in beats if t > LAND_S + 0.1 and armed} == {LAND_MODE}
+    assert "Disarmed: landed" in texts and not vehicle.commander.armed
+    assert rows[-1, 3] == 0.0 and rows[-1, 4] == 0.0          # resting on the ground, not spinning
