@@ -1,11 +1,12 @@
 """The relaxed-hover figures of the README (issue 11), measured in process on the rigid plant.
 
-    .venv/bin/python bench/spin_hover.py
+    .venv/bin/python bench/spin_hover.py [--figure docs/img/spin_task4.png]
 
 Flies tests/spin_loop.py's loop (AT2FBC until the switch, then the spin controller; the
 pattern is given, not estimated): rotors lost in hover on truth and on the EKF, a 2 m
 step while spinning in either direction, and the estimate at 10, 15 and 20 rad/s.
-Prints one line per flight; the window starts 5 s after the loss.
+Prints one line per flight; the window starts 5 s after the loss. --figure also draws the
+EKF flight with rotors 1+3 lost: path, spin rate, rotor speeds, thrust axis against its setpoint.
 """
 from __future__ import annotations
 
@@ -40,7 +41,43 @@ def step_ref(t):
                      (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0)
 
 
+def figure(path: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    f = fly_spin((1, 3), 10.0, 10.3, 30.0, sensors=SensorEstimator("ekf", 1))
+    fig, ax = plt.subplots(2, 2, figsize=(11, 7.5))
+    a = ax[0, 0]
+    a.plot(f.p[:, 1] * 100.0, f.p[:, 0] * 100.0, lw=0.8)
+    a.plot([0.0], [0.0], "k+", ms=12)
+    a.set(xlabel="east, cm", ylabel="north, cm", title="path from 0 s (true position, EKF frame)")
+    a.axis("equal")
+    a = ax[0, 1]
+    a.plot(f.t, f.omega[:, 2])
+    a.set(xlabel="t, s", ylabel="r, rad/s", title="spin rate (rotors 1+3 lost at 10 s, switch at 10.3 s)")
+    a = ax[1, 0]
+    for i in range(6):
+        a.plot(f.t, f.w[:, i], lw=0.8, label=f"W{i + 1}")
+    a.set(xlabel="t, s", ylabel="rad/s", title="rotor speeds (truth)")
+    a.legend(ncol=3, fontsize=8)
+    a = ax[1, 1]
+    w = f.t >= 20.0
+    a.plot(f.t[w], f.axis_xy[w, 0], lw=0.8, label="z_B north")
+    a.plot(f.t[w], f.axis_des_xy[w, 0], "--", lw=0.8, label="n_des north")
+    a.plot(f.t[w], f.axis_xy[w, 1], lw=0.8, label="z_B east")
+    a.plot(f.t[w], f.axis_des_xy[w, 1], "--", lw=0.8, label="n_des east")
+    a.set(xlabel="t, s", ylabel="component", title="thrust axis against its setpoint (20-30 s)")
+    a.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    print(f"figure: {path}")
+
+
 def main() -> None:
+    if "--figure" in sys.argv:
+        figure(sys.argv[sys.argv.index("--figure") + 1])
+        return
     for lost in ((1, 3), (2, 4), (1,)):
         name = "+".join(map(str, lost))
         summary(f"truth, rotor(s) {name} lost at 2 s", fly_spin(lost, 2.0, 2.3, 20.0), 7.0)

@@ -42,6 +42,8 @@ class SpinFlight:
     w: np.ndarray          # (n, 6) rotor speeds (truth)
     att_err_deg: np.ndarray  # (n,) rotation angle between the estimated and the true q_WB
     pos_err_m: np.ndarray    # (n,) |estimated - true position| (estimator frame)
+    axis_xy: np.ndarray      # (n, 2) north, east components of the true thrust axis z_B (down-pointing)
+    axis_des_xy: np.ndarray  # (n, 2) the spin controller's n_des (NaN before the switch)
     crashed: bool
     crash_reason: str
 
@@ -120,7 +122,7 @@ def fly_spin(lost=(1, 3), t_loss_s: float = 2.0, t_switch_s: float = 2.3, t_end_
             sensors(plant.truth(), round(step * dt * 1e6))
             for _ in range(sub):
                 plant.step((0.0,) * 6)
-    rec = {key: [] for key in ("t", "p", "rp", "om", "tilt", "w", "att", "pos")}
+    rec = {key: [] for key in ("t", "p", "rp", "om", "tilt", "w", "att", "pos", "ax", "axd")}
     lost_done = False
     for step in range(int(round(t_end_s / dt)) + 1):
         t = step * dt
@@ -155,10 +157,13 @@ def fly_spin(lost=(1, 3), t_loss_s: float = 2.0, t_switch_s: float = 2.3, t_end_
         dot = abs(sum(a * b for a, b in zip(est.q_WB, tr.q_WB)))
         rec["att"].append(np.degrees(2.0 * np.arccos(min(1.0, dot))))
         rec["pos"].append(float(np.linalg.norm(np.subtract(est.p_W_m, p_true))))
+        rec["ax"].append((2.0 * (qx * qz + qw * qy), 2.0 * (qy * qz - qw * qx)))
+        d = spin_ctl.diagnostics() if spin_ctl is not None else {}
+        rec["axd"].append((d.get("n_des_x", np.nan), d.get("n_des_y", np.nan)))
         if plant.crashed:
             break
         for _ in range(sub):
             plant.step(cmd)
     a = {key: np.asarray(v, dtype=float) for key, v in rec.items()}
-    return SpinFlight(a["t"], a["p"], a["rp"], a["om"], a["tilt"], a["w"], a["att"], a["pos"],
-                      plant.crashed, plant.crash_reason)
+    return SpinFlight(a["t"], a["p"], a["rp"], a["om"], a["tilt"], a["w"], a["att"], a["pos"], a["ax"],
+                      a["axd"], plant.crashed, plant.crash_reason)
