@@ -1,6 +1,7 @@
 """The relaxed hover through the vehicle (issue 11): sim and vehicle in one process, EKF on noisy
 sensors, --ftc. Rotors 1 and 3 are lost in hover; the FDI decides, the fault manager enters SPIN,
-the vehicle spins and holds, HEARTBEAT says SPIN, and LAND then lands and disarms while spinning."""
+the vehicle spins and holds, HEARTBEAT says SPIN, and LAND (or RTL) then lands and disarms while
+spinning."""
 import dataclasses
 
 import numpy as np
@@ -21,7 +22,7 @@ from sim.link.codec import Encoder, split_actuator_controls
 
 START_S, LOSS_S, LAND_S = 3.0, 13.0, 21.0
 SPIN_MODE = next(m.custom_mode for m in MODES if m.name == "SPIN")
-LAND_MODE = next(m.custom_mode for m in MODES if m.name == "LAND")
+MODE = {name: next(m.custom_mode for m in MODES if m.name == name) for name in ("LAND", "RTL")}
 
 
 def _wire(items):
@@ -31,7 +32,7 @@ def _wire(items):
                                      z=float(f32(it.z))) for it in items)
 
 
-def fly():
+def fly(command: str = "land"):
     schedule = FaultSchedule((FaultEvent(LOSS_S, 1, 1.0), FaultEvent(LOSS_S, 3, 1.0)))
     sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
                            schedule, 1, True)
@@ -42,7 +43,7 @@ def fly():
     parser.robust_parsing = True
     assembler, texts, beats, rows = TextAssembler(), [], [], []
     landing = False
-    while sim.time_usec * 1e-6 <= LAND_S + 20.0:
+    while sim.time_usec * 1e-6 <= LAND_S + 35.0:
         truth, reading, gps = sim.sense()
         parts = [enc.hil_sensor(reading)] + ([enc.hil_gps(gps)] if gps is not None else [])
         parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
@@ -59,7 +60,7 @@ def fly():
         rows.append((t, *truth.p_W_m, truth.omega_B_rad_s[2]))
         if not landing and t >= LAND_S:
             landing = True
-            assert vehicle.commander.land().ok
+            assert getattr(vehicle.commander, command)().ok
         _, _, controls, mode = split_actuator_controls(box.hil[0])[0][0]
         sim.advance(sim.command_from_controls(controls[:6], bool(mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
         if landing and not vehicle.commander.armed:
@@ -67,13 +68,13 @@ def fly():
     return vehicle, texts, beats, np.array(rows), sim
 
 
-@pytest.fixture(scope="module")
-def flight():
-    return fly()
+@pytest.fixture(scope="module", params=["land", "rtl"])
+def flight(request):
+    return (request.param, *fly(request.param))
 
 
 def test_the_vehicle_spins_holds_and_says_so(flight):
-    vehicle, texts, beats, rows, sim = flight
+    _, vehicle, texts, beats, rows, sim = flight
     assert not sim.plant.crashed
     assert any(t.startswith("FTC: relaxed hover:") for t in texts), texts
     assert sum(t.startswith("Relaxed hover: spinning at +10 rad/s") and "yaw references ignored" in t
@@ -86,8 +87,10 @@ def test_the_vehicle_spins_holds_and_says_so(flight):
     assert modes == {SPIN_MODE}
 
 
-def test_land_while_spinning_shows_land_touches_down_and_disarms(flight):
-    vehicle, texts, beats, rows, sim = flight
-    assert {m for t, m, armed in beats if t > LAND_S + 0.1 and armed} == {LAND_MODE}
+def test_land_or_rtl_while_spinning_shows_the_mode_touches_down_and_disarms(flight):
+    command, vehicle, texts, beats, rows, sim = flight
+    assert {m for t, m, armed in beats if t > LAND_S + 0.1 and armed} == {MODE[command.upper()]}
+    after = rows[:, 0] > LAND_S
+    assert np.hypot(rows[after, 1], rows[after, 2]).max() < 0.5 and not sim.plant.crashed
     assert "Disarmed: landed" in texts and not vehicle.commander.armed
     assert rows[-1, 3] == 0.0 and rows[-1, 4] == 0.0          # resting on the ground, not spinning
