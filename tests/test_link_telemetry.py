@@ -10,6 +10,7 @@ from autopilot.link.snapshot import VehicleSnapshot
 from mqshared.statustext import StatusText
 from autopilot.link.streams import DEFAULT_INTERVALS_US, StreamScheduler, TelemetryService
 from autopilot.topics import FlightMode, LandedState, Reference
+from mqshared.flight_modes import MODES
 from mqshared.geo import GeoOrigin
 from mqshared.mavlink_ids import mavlink
 from mqshared.rotations import quat_from_euler
@@ -229,7 +230,7 @@ def test_request_message_command(link):
     assert types(wire_all(tel.tick(snap(time_usec=8000)))) == ["EXTENDED_SYS_STATE", "LOCAL_POSITION_NED",
                                                               "HOME_POSITION"]
     out = command(cmds, mavlink.MAV_CMD_REQUEST_MESSAGE, ID["AVAILABLE_MODES"], 0)
-    assert types(out) == ["COMMAND_ACK"] + ["AVAILABLE_MODES"] * 5
+    assert types(out) == ["COMMAND_ACK"] + ["AVAILABLE_MODES"] * len(MODES)      # the mode table's rows
     out = command(cmds, mavlink.MAV_CMD_REQUEST_MESSAGE, ID["AVAILABLE_MODES"], 9)
     assert out[0].result == mavlink.MAV_RESULT_DENIED
     out = command(cmds, mavlink.MAV_CMD_REQUEST_MESSAGE, ID["MESSAGE_INTERVAL"], ID["ATTITUDE"])
