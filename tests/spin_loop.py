@@ -25,7 +25,7 @@ from autopilot.topics import GpsSample, GroundTruth, Reference, SensorSample, Wr
 from mqshared.airframe import load_airframe
 from mqshared.strict_yaml import load_file
 from sim.config import load_sim_config
-from sim.physics.plant import make_plant
+from sim.physics.models import make_plant
 from sim.sensors import SensorSuite
 from tests.closed_loop import NOMINAL_AIRFRAME, PLANT_AIRFRAME, ROOT, estimate_from_truth, hold_reference
 

@@ -42,7 +42,8 @@ def test_link_encodings_are_the_table():
                                           row.px4_main, row.px4_sub).mode is mode
     listed = link_modes.available_modes_messages(0)
     assert [m.mode_name for m in listed] == [row.name for row in fm.MODES]
-    assert [m.properties == 0 for m in listed] == [row.gcs_selectable for row in fm.MODES]
+    assert [m.properties for m in listed] == [
+        0 if row.gcs_selectable else mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE for row in fm.MODES]
 
 
 def test_ground_names_and_choices_are_the_table(monkeypatch):
@@ -50,7 +51,8 @@ def test_ground_names_and_choices_are_the_table(monkeypatch):
         assert ground_modes.name(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, row.custom_mode) == row.name
     assert ground_modes.SETTABLE == {r.name: (r.px4_main, r.px4_sub) for r in fm.MODES if r.gcs_selectable}
     monkeypatch.setenv("COLUMNS", "200")
-    assert "set a mode: HOLD, TAKEOFF, MISSION, LAND, RTL\n" in cli.build_parser().format_help()
+    names = ", ".join(fm.selectable_names(fm.MODES))
+    assert "set a mode: " + names + "\n" in cli.build_parser().format_help()
 
 
 @pytest.mark.parametrize("row", fm.MODES, ids=lambda r: r.name)
@@ -58,10 +60,10 @@ def test_commander_arming_and_entry_rules_are_the_table(row):
     c = ready()
     mode = FlightMode[row.name]
     entered = c.set_mode(mode)
-    assert entered.ok is (row.gcs_selectable and not row.needs_mission), entered
-    if not row.gcs_selectable:          # entered by the autopilot only (SPIN): nothing more to ask
-        assert "not selectable" in entered.reason
+    if not row.gcs_selectable:
+        assert "not selectable" in entered.reason and c.mode is FlightMode.HOLD
         return
+    assert entered.ok is (row.gcs_selectable and not row.needs_mission), entered
     if not entered.ok:
         assert c.set_mission(MISSION).ok and c.set_mode(mode).ok
     assert c.arm().ok is row.armable
@@ -118,6 +120,6 @@ def test_a_row_added_to_a_copy_of_the_table_shows_up_everywhere():
     assert out["members"] == base + ["CIRCLE", "INTERNAL"]
     assert out["available"][-2:] == [["CIRCLE", 0], ["INTERNAL", mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE]]
     assert out["decoded"] == "INTERNAL" and out["ground_name"] == "INTERNAL"
-    assert out["settable"] == [r.name for r in fm.MODES if r.gcs_selectable] + ["CIRCLE"]
+    assert out["settable"] == list(fm.selectable_names(fm.MODES)) + ["CIRCLE"]
     assert "not selectable" in out["set_internal"] and out["set_circle"] is True
-    assert "set a mode: HOLD, TAKEOFF, MISSION, LAND, RTL, CIRCLE\n" in out["help"]
+    assert "set a mode: " + ", ".join(fm.selectable_names(fm.MODES) + ("CIRCLE",)) + "\n" in out["help"]
