@@ -74,10 +74,34 @@ def figure(path: str) -> None:
     print(f"figure: {path}")
 
 
+def linear_recovery() -> None:
+    """An 11 degree tilt on the linear tilt model (motor lag in it) under the table's LQR design,
+    the torque clipped at the pair's 0.39 N m, Euler steps of 0.1 ms: time back within 1.1 deg."""
+    from mqshared.airframe import load_airframe
+    from mqshared.relaxed_hover import spin_trim, tilt_model
+    from sim.feasibility import lqr_gains
+    af = load_airframe(ROOT / "configs" / "autopilot" / "nominal_airframe.yaml")
+    w = GAINS.weights
+    for r in (10.0, -10.0):
+        a, b = tilt_model(af, r, spin_trim(af, (0.0, 1.0, 0.0, 1.0, 1.0, 1.0), r).h_z_kg_m2_s, "pitch")
+        a, b = np.array(a), np.array(b)
+        k = np.array(lqr_gains(af, r, "pitch", w.q_rate, w.q_axis, w.r_torque))
+        x, dt, peak, last = np.array([0.0, 0.0, np.sin(np.radians(11.0)), 0.0, 0.0]), 1e-4, 0.0, 0.0
+        for i in range(100_000):
+            u = float(np.clip(-(k @ x), -0.39, 0.39))
+            peak = max(peak, abs(u))
+            x = x + dt * (a @ x + b * u)
+            if np.degrees(np.arcsin(min(1.0, np.hypot(x[2], x[3])))) > 1.1:
+                last = (i + 1) * dt
+        print(f"linear model, spin {r:+g} rad/s: an 11 deg tilt within 1.1 deg after {last:.2f} s, "
+              f"peak torque {peak:.3f} N m")
+
+
 def main() -> None:
     if "--figure" in sys.argv:
         figure(sys.argv[sys.argv.index("--figure") + 1])
         return
+    linear_recovery()
     for lost in ((1, 3), (2, 4), (1,)):
         name = "+".join(map(str, lost))
         summary(f"truth, rotor(s) {name} lost at 2 s", fly_spin(lost, 2.0, 2.3, 20.0), 7.0)
