@@ -3,7 +3,10 @@
 Owns: the order of work in a control period - estimator -> fault estimator and
 fault manager (autopilot/fault_manager.py) -> commander -> controller -> allocator
 - and what flows between them (gain set, effectiveness, saturation feedback, the
-rotor commands the fault estimator is told). Sim time in integer microseconds,
+rotor commands the fault estimator is told). When the fault manager says SPIN (issue 11)
+the relaxed-hover cascade (autopilot/control/spin.py) and its allocation
+(autopilot/allocation/spin.py) replace the controller and allocator for the rest of
+the flight; the commander's plan goes on (yaw references ignored, one text says so). Sim time in integer microseconds,
 rotor commands normalized W/W_max. The wiring (autopilot/vehicle.py) turns a
 StepRecord into bytes (autopilot/link/step_telemetry.py).
 
@@ -14,10 +17,13 @@ from __future__ import annotations
 from typing import NamedTuple
 
 from autopilot.allocation import Allocation, Allocator
+from autopilot.allocation.spin import SpinAllocator
 from autopilot.commander import Commander
 from autopilot.commander_types import CommanderOutput, Severity
+from autopilot.control.spin import SpinController
 from autopilot.fault_manager import FaultManager, FaultStatus
 from autopilot.topics import LandedState, SensorSample, StateEstimate, Wrench
+from mqshared.relaxed_hover import spin_trim
 
 IDLE_NORMALIZED = 0.1           # rotor command armed on the ground (spin, no lift), W/W_max
 ZERO6 = (0.0,) * 6
@@ -41,7 +47,7 @@ class ControlPipeline:
     manager's gain-set names to the controller's gains; ``ftc`` lets its decisions act."""
 
     def __init__(self, estimator, commander: Commander, fault_manager: FaultManager, controller,
-                 allocator: Allocator, w_max_rad_s, gain_sets: dict, ftc: bool):
+                 allocator: Allocator, w_max_rad_s, gain_sets: dict, ftc: bool, spin=None):
         self.estimator, self.commander, self.fault_manager = estimator, commander, fault_manager
         self.controller, self.allocator = controller, allocator
         # The EKF's resets and detections (texts); other estimators have none.
@@ -52,6 +58,12 @@ class ControlPipeline:
         # Saturation feedback (PX4 setSaturationStatus) with --ftc, to the controllers that adapt.
         self._set_saturation = getattr(controller, "set_saturation", None) if ftc else None
         self._flying, self._wrench = False, None
+        self._spin_setup = spin         # (nominal airframe, SpinGains) or None: no relaxed hover
+        self._spin = None               # (SpinController, SpinAllocator) once SPIN
+
+    @property
+    def spinning(self) -> bool:
+        return self._spin is not None
 
     def sense(self, sample: SensorSample) -> tuple[str, ...]:
         """The estimator's step on each sensor sample; returns its texts (WARNING)."""
@@ -71,10 +83,11 @@ class ControlPipeline:
         out = self.commander.update(t_s, estimate, thrust, now_wall_s)
         flying, alloc = out.armed and not out.idle, None
         if flying:
+            controller, allocator = self._spin or (self.controller, self.allocator)
             if not self._flying:
-                self.controller.reset()
-            self._wrench = self.controller.update(t_s, dt_s, estimate, out.reference)
-            alloc = self.allocator.allocate(self._wrench)
+                controller.reset() if self._spin is None else controller.reset(estimate.omega_B_rad_s[2])
+            self._wrench = controller.update(t_s, dt_s, estimate, out.reference)
+            alloc = allocator.allocate(self._wrench)
             motors = alloc.normalized
             if self._set_saturation is not None:
                 self._set_saturation(alloc.unallocated)
@@ -93,6 +106,8 @@ class ControlPipeline:
         fdi = self.fault_manager.step(time_usec, sample.gyro_B_rad_s, sample.accel_B_m_s2, airborne)
         for severity, text in fdi.texts:
             c.note(text, severity)
+        if fdi.spin_k is not None and self._spin is None and self._spin_setup is not None:
+            self._engage_spin(fdi.spin_k, estimate)
         if fdi.land:
             result = c.land()
             if not result.ok:
@@ -101,6 +116,16 @@ class ControlPipeline:
             self._use_gains(fdi.gain_set)
             self.allocator.set_effectiveness(fdi.effectiveness)
         return fdi
+
+    def _engage_spin(self, k, estimate: StateEstimate) -> None:
+        """The relaxed hover from this step on, with the rotors ``k`` (0 = off)."""
+        airframe, gains = self._spin_setup
+        allocator = SpinAllocator(airframe, k, spin_trim(airframe, k, 0.0).axes[0])
+        controller = SpinController(airframe, gains, k, allocator.torque_max_nm)
+        controller.reset(estimate.omega_B_rad_s[2])
+        self._spin = (controller, allocator)
+        self.commander.note(f"Relaxed hover: spinning at {controller.spin_rate_cmd_rad_s:+g} rad/s on the "
+                            f"{controller.axis} pair; yaw references ignored", Severity.CRITICAL)
 
     def _use_gains(self, name: str) -> None:
         if name != self._gain_set:
@@ -116,6 +141,7 @@ class ControlPipeline:
         self.estimator.reset()
         self._origin_known = False
         self.fault_manager.reset()
+        self._spin = None
         self._use_gains("healthy")
         self.allocator.set_effectiveness((1.0,) * 6)
         self.stop()

@@ -95,7 +95,8 @@ class Vehicle:
             self.controller.set_gains(s.healthy_gains)
         self.pipeline = ControlPipeline(
             self.estimator, self.commander, self.fault_manager, self.controller, self.allocator,
-            s.airframe.rotors.speed_max_rad_s, {"fault": s.gains, "healthy": s.healthy_gains or s.gains}, s.ftc)
+            s.airframe.rotors.speed_max_rad_s, {"fault": s.gains, "healthy": s.healthy_gains or s.gains}, s.ftc,
+            spin=(s.airframe, s.spin_gains) if s.spin_gains is not None else None)
         self._next_eff_us = 0
         self.params = vehicle_params(self.controller, self.commander, self.estimator)
         missions = MissionServer(SYSTEM_ID, AUTOPILOT_COMPONENT, validator=self._validate_mission,
@@ -208,7 +209,8 @@ class Vehicle:
         answer(self._last_answer)
         # The sim steps on that answer; the controller's learning for the next step
         # (AT2FBC's adaptive laws) runs meanwhile instead of before it.
-        self.controller.adapt()
+        if not self.pipeline.spinning:
+            self.controller.adapt()
         if self._record is not None:
             self._after_step(time_usec, box, now_wall_s, stepped)
 
@@ -275,12 +277,18 @@ class Vehicle:
             self._next_u_us = time_usec + _U_INTERVAL_US
             box.gcs.extend(self._gcs(m) for m in control_messages(ms, rec.wrench))
 
+    def _reported_mode(self, mode: FlightMode) -> FlightMode:
+        """SPIN while the relaxed hover flies a hold or the mission (LAND and RTL show as themselves)."""
+        if self.pipeline.spinning and mode in (FlightMode.HOLD, FlightMode.TAKEOFF, FlightMode.MISSION):
+            return FlightMode.SPIN
+        return mode
+
     def _snapshot(self, time_usec: int) -> VehicleSnapshot:
         rec, est = self._record, self._estimate
         out, ref, wrench = rec.commander, rec.commander.reference, rec.wrench
         origin = self.estimator.origin
         return VehicleSnapshot(
-            time_usec=time_usec, mode=out.mode, armed=out.armed,
+            time_usec=time_usec, mode=self._reported_mode(out.mode), armed=out.armed,
             landed_state=out.landed_state, hil_connected=self._hil_connected,
             gps_fix=origin is not None, estimator_ok=bool(est is not None and est.valid), gps=self._gps,
             estimator_health=self._estimator_health() if self._estimator_health is not None else None,
@@ -364,7 +372,7 @@ class Vehicle:
         """What HEARTBEAT and SYS_STATUS say right now, between control steps too."""
         c, hil = self.commander, self._hil_connected
         ok = hil and self.estimator.ready
-        return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=c.mode, armed=c.armed,
+        return VehicleSnapshot(time_usec=self._last_sensor_us or 0, mode=self._reported_mode(c.mode), armed=c.armed,
                                landed_state=c.landed_state, hil_connected=hil,
                                gps_fix=hil and self.estimator.origin is not None, estimator_ok=ok,
                                prearm_ok=ok, motors_ok=self._record is None or self._record.fault.motors_ok)

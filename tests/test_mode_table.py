@@ -81,7 +81,7 @@ def test_the_table_refuses_duplicates():
         fm.check_table(fm.MODES + (twin,))
 
 
-# A copy of the table with two rows more: CIRCLE (selectable) and SPIN (entered by the autopilot
+# A copy of the table with two rows more: CIRCLE (selectable) and INTERNAL (entered by the autopilot
 # only). Patched before anything reads the table, in a fresh interpreter.
 _PROBE = """
 import dataclasses, json
@@ -89,7 +89,7 @@ import mqshared.flight_modes as fm
 hold = fm.MODES[0]
 fm.MODES = fm.check_table(fm.MODES + (
     dataclasses.replace(hold, name="CIRCLE", px4_sub=201, standard=None, summary="circle"),
-    dataclasses.replace(hold, name="SPIN", px4_sub=200, standard=None, summary="spin",
+    dataclasses.replace(hold, name="INTERNAL", px4_sub=200, standard=None, summary="internal",
                         gcs_selectable=False, armable=False)))
 from autopilot.commander import Commander
 from autopilot.link import modes as link
@@ -104,7 +104,7 @@ out = {"members": [m.name for m in FlightMode],
        "ground_name": ground.name(mavlink.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, (4 << 16) | (200 << 24)),
        "settable": list(ground.SETTABLE)}
 c = Commander(FlightParams(), GeoOrigin(47.0, 8.0, 400.0), 24.0)
-out["set_spin"] = c.set_mode(FlightMode.SPIN).reason
+out["set_internal"] = c.set_mode(FlightMode.INTERNAL).reason
 out["set_circle"] = c.set_mode(FlightMode.CIRCLE).ok
 out["help"] = cli.build_parser().format_help()
 print(json.dumps(out))
@@ -117,9 +117,9 @@ def test_a_row_added_to_a_copy_of_the_table_shows_up_everywhere():
     assert run.returncode == 0, run.stderr
     out = json.loads(run.stdout)
     base = [row.name for row in fm.MODES]
-    assert out["members"] == base + ["CIRCLE", "SPIN"]
-    assert out["available"][-2:] == [["CIRCLE", 0], ["SPIN", mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE]]
-    assert out["decoded"] == "SPIN" and out["ground_name"] == "SPIN"
-    assert out["settable"] == base + ["CIRCLE"]
-    assert "not selectable" in out["set_spin"] and out["set_circle"] is True
+    assert out["members"] == base + ["CIRCLE", "INTERNAL"]
+    assert out["available"][-2:] == [["CIRCLE", 0], ["INTERNAL", mavlink.MAV_MODE_PROPERTY_NOT_USER_SELECTABLE]]
+    assert out["decoded"] == "INTERNAL" and out["ground_name"] == "INTERNAL"
+    assert out["settable"] == list(fm.selectable_names(fm.MODES)) + ["CIRCLE"]
+    assert "not selectable" in out["set_internal"] and out["set_circle"] is True
     assert "set a mode: " + ", ".join(fm.selectable_names(fm.MODES) + ("CIRCLE",)) + "\n" in out["help"]
