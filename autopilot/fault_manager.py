@@ -24,12 +24,27 @@ for the flight). A rotor that recovers brings FAULT back
 to NOMINAL (and the fast gains) only when every rotor is healthy again.
 Every transition is a text (the vehicle sends it as STATUSTEXT; the tlog has it).
 
+Manoeuvre guard (``gains_for``, active only): the fast gains fly the healthy vehicle
+EXCEPT for ``guard_s`` after the reference velocity jumps (a mission corner: the
+reference's velocity change beyond ``guard_accel_m_s2`` over one step). Why, measured
+(bench/ftc_campaign.py task1_ekf, seed 2): Task 1's faults strike 40 ms into the 15 s
+corner. The fast gains then accelerate the corner's rotation hard (roll/pitch torque
+commands of 3-4 N m, ten times what the rotors give) and meant to brake it with the
+rotors that are now lost; the 0.02 N m left brakes 0.5 rad/s at 0.6 rad/s^2, pitch
+reaches 0.5 rad and the vehicle drifts away. Switched to the fault-tolerant gains 20 ms
+BEFORE the fault it flies on (x IAE 7.6), 4 ms AFTER it (one control period, faster
+than any detector) it drifts (131): no detector can save the fast gains there. The
+guard keeps the corners' first 150 ms on the fault-tolerant gains (healthy Task 1 on
+truth: x IAE 1.31 instead of 1.00) so that a fault may come at any time. It is a gain
+schedule, not a fault state: no text.
+
 ``active`` False: monitor only (estimate, decisions, texts, health bit), no
 gain switch, no effectiveness to the allocator, no landing.
 Must not: import pymavlink, sockets, clocks or files, or print.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from enum import Enum
 
@@ -70,7 +85,8 @@ class FaultStatus:
 class FaultManager:
     def __init__(self, airframe: Airframe, period_s: float, active: bool = False,
                  estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
-                 min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0):
+                 min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
+                 guard_s: float = 0.15, guard_accel_m_s2: float = 5.0):
         self.airframe = airframe
         self.active = active
         self._estimator = EffectivenessEstimator(airframe, period_s, estimator)
@@ -78,6 +94,8 @@ class FaultManager:
         self._min_torque_nm = min_torque_nm
         self._suspect_sigma = suspect_sigma
         self._suspect_hold_us = round(suspect_hold_s * 1e6)
+        self._guard_us = round(guard_s * 1e6)
+        self._guard_accel = guard_accel_m_s2
         self.reset()
 
     def reset(self) -> None:
@@ -87,6 +105,8 @@ class FaultManager:
         self.status = None
         self._suspect_since = 0
         self._off = set()
+        self._v_ref = None                  # (time_usec, reference velocity) of the last gains_for
+        self._guard_until = -1
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -117,6 +137,22 @@ class FaultManager:
         gain_set = "fault" if self.active and self.state is not FtcState.NOMINAL else "healthy"
         self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active)
         return self.status
+
+    def gains_for(self, time_usec: int, v_ref_W_m_s) -> str:
+        """The gain set to fly this control step, given the reference velocity (m/s) it tracks:
+        ``fault`` while the state machine says so or within ``guard_s`` of a reference velocity
+        jump (the manoeuvre guard, module docstring), else ``healthy``. Monitor-only: ``healthy``."""
+        v = (float(v_ref_W_m_s[0]), float(v_ref_W_m_s[1]), float(v_ref_W_m_s[2]))
+        last, self._v_ref = self._v_ref, (time_usec, v)
+        if not self.active:
+            return "healthy"
+        if last is not None and time_usec > last[0]:
+            dv = math.sqrt(sum((a - b) * (a - b) for a, b in zip(v, last[1])))
+            if dv > self._guard_accel * (time_usec - last[0]) * 1e-6:
+                self._guard_until = time_usec + self._guard_us
+        if self.status is not None and self.status.gain_set == "fault":
+            return "fault"
+        return "fault" if time_usec < self._guard_until else "healthy"
 
     def _suspicion(self, est, time_usec: int, texts) -> None:
         if self.state is FtcState.NOMINAL and est.surprise > self._suspect_sigma:

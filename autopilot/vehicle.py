@@ -227,6 +227,11 @@ class Vehicle:
         out = self.commander.update(t_s, estimate, thrust, now_wall_s)
         self._out = out
         flying = out.armed and not out.idle
+        if self.settings.ftc:          # the fault manager's gain set, with its manoeuvre guard
+            gain_set = self.fault_manager.gains_for(time_usec, out.reference.v_W_m_s)
+            if gain_set != self._gain_set:
+                self._gain_set = gain_set
+                self.controller.set_gains(self._gain_sets[gain_set])
         if flying:
             if not self._flying:
                 self.controller.reset()
@@ -257,9 +262,6 @@ class Vehicle:
             if not result.ok:
                 c.note(f"FTC: landing refused: {result.reason}", Severity.CRITICAL)
         if self.settings.ftc:
-            if fdi.gain_set != self._gain_set:
-                self._gain_set = fdi.gain_set
-                self.controller.set_gains(self._gain_sets[fdi.gain_set])
             self.allocator.set_effectiveness(fdi.effectiveness)
 
     def _autostart(self, t_s: float) -> None:
