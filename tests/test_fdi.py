@@ -155,3 +155,23 @@ def test_effectiveness_allocation_delivers_the_wrench_with_a_weak_coaxial_rotor(
         alloc.set_effectiveness((1.0,) * 5)
     with pytest.raises(ValueError):
         alloc.set_effectiveness((1.2,) + (1.0,) * 5)
+
+
+def test_manoeuvre_guard_flies_the_fault_tolerant_gains_just_after_a_reference_velocity_jump():
+    from autopilot.fault_manager import FaultManager
+    fm = FaultManager(NOMINAL, 0.004, active=True)
+    v = (0.0, 0.6, 0.0)
+    sets = []
+    for n in range(100):                        # 4 ms steps; the velocity turns a corner at step 10
+        t = n * 4000
+        if n == 10:
+            v = (-0.8, 0.0, 0.0)
+        sets.append(fm.gains_for(t, v))
+    assert sets[:10] == ["healthy"] * 10
+    fault = [n for n, s in enumerate(sets) if s == "fault"]
+    assert fault == list(range(10, 10 + 38))    # 150 ms from the jump (steps 10..47), then fast again
+    # a smooth velocity change (below 5 m/s^2) is no corner; monitor-only never switches
+    fm.reset()
+    assert all(fm.gains_for(n * 4000, (0.01 * n, 0.0, 0.0)) == "healthy" for n in range(50))
+    idle = FaultManager(NOMINAL, 0.004, active=False)
+    assert [idle.gains_for(n * 4000, (n % 2, 0.0, 0.0)) for n in range(5)] == ["healthy"] * 5

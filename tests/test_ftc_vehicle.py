@@ -102,8 +102,10 @@ def test_gains_are_fast_until_the_fault_and_fault_tolerant_from_it(coax_lost):
     _, sent, gains = coax_lost
     fast, tolerant = load_gains("at2fbc", config_path("controllers", "at2fbc_fast.yaml")), load_gains("at2fbc")
     fault_t = START_S + 6.0
-    assert all(g == fast for t, g in gains if START_S < t < fault_t)
-    switched = next(t for t, g in gains if g == tolerant)
+    corner = START_S + 5.0                  # the climb turns into the first leg: the manoeuvre guard
+    assert all(g == fast for t, g in gains if START_S + 0.2 < t < corner - 0.1 or corner + 0.2 < t < fault_t)
+    assert all(g == tolerant for t, g in gains if corner + 0.01 < t < corner + 0.14)
+    switched = next(t for t, g in gains if g == tolerant and t > corner + 1.0)
     assert 0.0 < switched - fault_t < 0.04                       # within 40 ms of the fault
 
 
@@ -113,4 +115,5 @@ def test_without_ftc_the_vehicle_only_reports():
     assert any(text.startswith("Motor 6 lost") for _, _, text in texts)
     assert any("monitor only" in text for _, _, text in texts)
     assert vehicle.commander.mode is FlightMode.MISSION
-    assert all(g == load_gains("at2fbc") for _, g in gains)
+    tolerant = load_gains("at2fbc")
+    assert all(g == tolerant for _, g in gains)
