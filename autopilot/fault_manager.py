@@ -6,6 +6,10 @@ with the raw IMU, turns its decisions into operator texts, and decides
 - the gain set: ``healthy`` (fast gains) until a rotor is degraded or lost,
   then ``fault`` (the fault-tolerant bounds), switched in the same step as the
   decision (issue 10: the fast gains crash unless switched within ~30 ms);
+  ``severe`` (tighter bounds, <controller>_severe.yaml) once a LOST peripheral rotor's
+  k_hat is below ``severe_k``, latched until every rotor is healthy again: the
+  fault-tolerant bounds brake with Task 1's 0.02 N m (beta 0.95), not with the
+  0.012 N m of beta 0.97 (measured, configs/campaigns/task1_ftc_survival.yaml);
 - the allocation's effectiveness: k_hat of every DEGRADED rotor, 1 else. A LOST
   rotor is left at 1: dividing its W^2 by k < 0.25 commands it at W_max, and the
   allocator's momentum null (autopilot/allocation) then no longer holds - measured
@@ -72,7 +76,7 @@ class FaultStatus:
     estimate: EffectivenessEstimate
     health: tuple[RotorHealth, ...]
     state: FtcState
-    gain_set: str                       # "healthy" or "fault"
+    gain_set: str                       # "healthy", "fault" or "severe"
     effectiveness: tuple[float, ...]    # for the allocator (1 = nominal)
     texts: tuple[tuple[Severity, str], ...]
     land: bool                          # ask the commander to land now (once)
@@ -86,7 +90,7 @@ class FaultManager:
     def __init__(self, airframe: Airframe, period_s: float, active: bool = False,
                  estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
                  min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
-                 guard_s: float = 0.15, guard_accel_m_s2: float = 5.0):
+                 guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04):
         self.airframe = airframe
         self.active = active
         self._estimator = EffectivenessEstimator(airframe, period_s, estimator)
@@ -96,6 +100,7 @@ class FaultManager:
         self._suspect_hold_us = round(suspect_hold_s * 1e6)
         self._guard_us = round(guard_s * 1e6)
         self._guard_accel = guard_accel_m_s2
+        self._severe_k = severe_k
         self.reset()
 
     def reset(self) -> None:
@@ -107,6 +112,7 @@ class FaultManager:
         self._off = set()
         self._v_ref = None                  # (time_usec, reference velocity) of the last gains_for
         self._guard_until = -1
+        self._severe = False
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -134,13 +140,18 @@ class FaultManager:
             eff = tuple(k if h is RotorHealth.DEGRADED else 1.0 for h, k in zip(health, est.k))
             if self.state is FtcState.LANDING:
                 eff = tuple(0.0 if i in self._off else e for i, e in enumerate(eff))
-        gain_set = "fault" if self.active and self.state is not FtcState.NOMINAL else "healthy"
+        if self.state is FtcState.NOMINAL:
+            self._severe = False
+        elif any(h is RotorHealth.LOST and k < self._severe_k for h, k in zip(health[:4], est.k[:4])):
+            self._severe = True
+        gain_set = ("healthy" if not self.active or self.state is FtcState.NOMINAL
+                    else "severe" if self._severe else "fault")
         self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active)
         return self.status
 
     def gains_for(self, time_usec: int, v_ref_W_m_s) -> str:
         """The gain set to fly this control step, given the reference velocity (m/s) it tracks:
-        ``fault`` while the state machine says so or within ``guard_s`` of a reference velocity
+        ``fault`` / ``severe`` while the state machine says so, ``fault`` within ``guard_s`` of a reference velocity
         jump (the manoeuvre guard, module docstring), else ``healthy``. Monitor-only: ``healthy``."""
         v = (float(v_ref_W_m_s[0]), float(v_ref_W_m_s[1]), float(v_ref_W_m_s[2]))
         last, self._v_ref = self._v_ref, (time_usec, v)
@@ -150,8 +161,8 @@ class FaultManager:
             dv = math.sqrt(sum((a - b) * (a - b) for a, b in zip(v, last[1])))
             if dv > self._guard_accel * (time_usec - last[0]) * 1e-6:
                 self._guard_until = time_usec + self._guard_us
-        if self.status is not None and self.status.gain_set == "fault":
-            return "fault"
+        if self.status is not None and self.status.gain_set != "healthy":
+            return self.status.gain_set
         return "fault" if time_usec < self._guard_until else "healthy"
 
     def _suspicion(self, est, time_usec: int, texts) -> None:

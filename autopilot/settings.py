@@ -67,6 +67,7 @@ class VehicleSettings:
     autostart_at_s: float | None = None   # arm + start the mission at this sim time
     ftc: bool = False               # active fault tolerance (autopilot/fault_manager.py); off: monitor only
     healthy_gains: object = None    # the gains flown while every rotor is healthy (ftc); None = ``gains``
+    severe_gains: object = None     # the gains flown after a severe peripheral loss (ftc); None = ``gains``
 
 
 def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airframe: str | None = None,
@@ -89,7 +90,8 @@ def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airfram
         flight=load_flight_params(flight),
         estimator_config=load_estimator_config(estimator_config),
         rate_hz=rate_hz, autostart_at_s=autostart_at_s, ftc=ftc,
-        healthy_gains=_healthy_gains(controller, healthy_gains) if ftc else None)
+        healthy_gains=_healthy_gains(controller, healthy_gains) if ftc else None,
+        severe_gains=_bundled_gains(controller, "severe") if ftc else None)
 
 
 def _healthy_gains(controller: str, path: str | None):
@@ -97,5 +99,10 @@ def _healthy_gains(controller: str, path: str | None):
     (at2fbc_fast.yaml), else None (the controller flies its one gain set)."""
     if path is not None:
         return load_gains(controller, path)
-    bundled = config_path("controllers", f"{controller}_fast.yaml")
+    return _bundled_gains(controller, "fast")
+
+
+def _bundled_gains(controller: str, variant: str):
+    """configs/controllers/<controller>_<variant>.yaml's gains if that file exists, else None."""
+    bundled = config_path("controllers", f"{controller}_{variant}.yaml")
     return load_gains(controller, bundled) if bundled.is_file() else None

@@ -94,7 +94,8 @@ class Vehicle:
         # Active FTC (issue 10): the fault manager picks the gain set and the allocation's
         # effectiveness; without --ftc it only estimates and reports.
         self.fault_manager = FaultManager(s.airframe, 1.0 / s.rate_hz, active=s.ftc)
-        self._gain_sets = {"fault": s.gains, "healthy": s.healthy_gains or s.gains}
+        self._gain_sets = {"fault": s.gains, "healthy": s.healthy_gains or s.gains,
+                           "severe": s.severe_gains or s.gains}
         self._gain_set = "healthy"
         if s.ftc and s.healthy_gains is not None:
             self.controller.set_gains(s.healthy_gains)
