@@ -16,7 +16,8 @@ fault), the final estimate against the true beta, the time until
 without a fault, or before its fault).
 
     python bench/ftc_campaign.py SUITE [--jobs 2]
-SUITES: healthy, task1, task3, wind, survival, fdi, infeasible (see SUITES below).
+SUITES: healthy, healthy_ekf, task1, task1_ekf, task1_ekf_ftc (FTC on only), task3, wind, survival,
+fdi, infeasible (see suites() below).
 LAST line: ``ftc_<suite>_failures=<n>`` (flights that broke what the suite checks).
 """
 from __future__ import annotations
@@ -146,6 +147,7 @@ def suites(seeds: int = 30):
     s["healthy_ekf"] = [Job(f"healthy ekf seed {n}", estimator="ekf", noise=True, seed=n) for n in range(1, seeds + 1)]
     s["task1_ekf"] = [Job(f"task1 ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n, faults=TASK1)
                       for f in (True, False) for n in range(1, seeds + 1)]
+    s["task1_ekf_ftc"] = [j for j in s["task1_ekf"] if j.ftc]
     s["task3"] = [Job("task3 truth", ftc=f, plant_changes=TASK3) for f in (False, True)]
     s["wind"] = [Job("healthy wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items())) for f in (False, True)] + \
         [Job("task1 wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items()), faults=TASK1) for f in (False, True)]
@@ -165,7 +167,7 @@ def main(argv=None) -> int:
     ap.add_argument("suite", choices=sorted(suites()))
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--texts", action="store_true", help="print the FDI/FTC texts of each flight")
-    ap.add_argument("--seeds", type=int, default=30, help="noise seeds of healthy_ekf and task1_ekf (1..N)")
+    ap.add_argument("--seeds", type=int, default=30, help="noise seeds of healthy_ekf and task1_ekf* (1..N)")
     args = ap.parse_args(argv)
     jobs = suites(args.seeds)[args.suite]
     with ProcessPoolExecutor(max(1, args.jobs)) as pool:
