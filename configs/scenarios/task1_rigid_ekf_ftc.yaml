@@ -15,7 +15,8 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # measured 2026-12-17: x 7.67, y 4.12, z 0.72, phi 0.57, theta 0.72, psi 0.28
+expectations:   # task1_rigid_ekf.yaml's limits; measured with FTC 2026-12-20 (mq-scenario campaign
+                # configs/campaigns/task1_ftc_survival.yaml): x 7.13, y 3.58, z 0.42, phi 0.60, theta 0.80, psi 0.27
   no_crash: true
   mission_completed: true
   iae_max: {x: 9.5, y: 5.5, z: 1.0, phi: 0.75, theta: 0.9, psi: 0.4}

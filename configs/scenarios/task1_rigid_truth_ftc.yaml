@@ -1,5 +1,6 @@
 # Task 1 with ACTIVE fault tolerance (issue 10; mq-autopilot --ftc): fast gains while healthy, the
-# fault-tolerant gains from the first FDI decision, effectiveness-aware allocation of degraded rotors.
+# fault-tolerant gains from the first FDI decision and for 150 ms after each corner (the manoeuvre
+# guard, autopilot/fault_manager.py), effectiveness-aware allocation of degraded rotors.
 name: task1_rigid_truth_ftc
 description: "Task 1 with active FTC: beta1 = beta2 = 0.95 and beta5 = 0.5 at 15 s; rigid plant, truth estimator"
 mission: ../missions/task1_rectangle.yaml
