@@ -17,13 +17,15 @@ with the raw IMU, turns its decisions into operator texts, and decides
   leaving them at 1 flies x IAE 7.0; the controller's adaptation takes the rest;
 - a feasibility verdict for yaw-holding hover with the ESTIMATED k (as
   ``mq-sim feasibility`` asks of the true beta; autopilot/fdi/feasibility.py);
-  infeasible -> the commander is asked to land (a controlled descent), with
-  a CRITICAL text saying why, and a lost peripheral rotor's partner is switched
+  infeasible for ``infeasible_confirm_s`` at every estimator update (the estimate of a
+  rotor just declared lost still swings: Task 1 on the EKF, seeds 24 and 25 of 30, was
+  judged infeasible at the decision with k_hat 0.02 / 0.07 and landed or fell) -> the
+  commander is asked to land (a controlled descent), with a CRITICAL text saying why, and a lost peripheral rotor's partner is switched
   off for the descent (see _transition). A spinning mode (another issue) would plug in here.
 States: NOMINAL -> SUSPECT (the estimator's innovation jumped beyond
 ``suspect_sigma``: the fault-tolerant gains at once, a window after the fault,
 before any decision; back to NOMINAL after ``suspect_hold_s`` without one) ->
-FAULT (a rotor degraded/lost, hover feasible) -> LANDING (infeasible; latched
+FAULT (a rotor degraded/lost, hover feasible) -> LANDING (infeasible throughout infeasible_confirm_s; latched
 for the flight). A rotor that recovers brings FAULT back
 to NOMINAL (and the fast gains) only when every rotor is healthy again.
 Every transition is a text (the vehicle sends it as STATUSTEXT; the tlog has it).
@@ -90,7 +92,8 @@ class FaultManager:
     def __init__(self, airframe: Airframe, period_s: float, active: bool = False,
                  estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
                  min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
-                 guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04):
+                 guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04,
+                 infeasible_confirm_s: float = 0.25):
         self.airframe = airframe
         self.active = active
         self._estimator = EffectivenessEstimator(airframe, period_s, estimator)
@@ -101,6 +104,7 @@ class FaultManager:
         self._guard_us = round(guard_s * 1e6)
         self._guard_accel = guard_accel_m_s2
         self._severe_k = severe_k
+        self._confirm_us = round(infeasible_confirm_s * 1e6)
         self.reset()
 
     def reset(self) -> None:
@@ -113,6 +117,7 @@ class FaultManager:
         self._v_ref = None                  # (time_usec, reference velocity) of the last gains_for
         self._guard_until = -1
         self._severe = False
+        self._infeasible_since = None       # time_usec the current infeasible verdict began
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -132,7 +137,9 @@ class FaultManager:
                 texts.append((Severity.NOTICE, f"Motor {d.motor} healthy again: effectiveness {d.k:.2f}"))
         health = tuple(self._decisions.health)
         if changes and self.state is not FtcState.LANDING:
-            land = self._transition(est, health, texts)
+            self._transition(est, health, texts)
+        if self._infeasible_since is not None and est.updated and self.state is not FtcState.LANDING:
+            land = self._confirm_infeasible(est, health, texts)
         self._suspicion(est, time_usec, texts)
         if self.state is FtcState.NOMINAL or not self.active:
             eff = HEALTHY_K
@@ -175,16 +182,31 @@ class FaultManager:
             texts.append((Severity.NOTICE, "FTC: no rotor fault confirmed: nominal gains"
                           if self.active else "FTC: no rotor fault confirmed"))
 
-    def _transition(self, est, health, texts) -> bool:
+    def _transition(self, est, health, texts) -> None:
         faulty = any(h is not RotorHealth.HEALTHY for h in health)
         if not faulty:
+            self._infeasible_since = None
             if self.state in (FtcState.FAULT, FtcState.SUSPECT):
                 self.state = FtcState.NOMINAL
                 texts.append((Severity.NOTICE, "FTC: every rotor healthy: nominal gains"
                               if self.active else "FTC: every rotor healthy"))
-            return False
+            return
+        if self.state in (FtcState.NOMINAL, FtcState.SUSPECT):
+            self.state = FtcState.FAULT
+            texts.append((Severity.WARNING, "FTC: rotor fault: fault-tolerant gains"
+                          if self.active else "FTC: rotor fault (monitor only)"))
+        if self._infeasible_since is None:
+            self._infeasible_since = est.time_usec      # judged at this and every later update
+
+    def _confirm_infeasible(self, est, health, texts) -> bool:
+        """Hover feasibility with this update's estimate: feasible ends the question (until the
+        next decision), infeasible throughout ``infeasible_confirm_s`` lands."""
         verdict = hover_feasibility(self.airframe, est.k, est.mass_factor, self._min_torque_nm)
-        if not verdict.feasible:
+        if verdict.feasible:
+            self._infeasible_since = None
+            return False
+        if est.time_usec - self._infeasible_since >= self._confirm_us:
+            self._infeasible_since = None
             self.state = FtcState.LANDING
             # A lost peripheral rotor leaves its axis' torque one way only: its partner across
             # the arm is switched off too, so that axis has no torque at all (rotors 1+3 lost
@@ -194,8 +216,4 @@ class FaultManager:
             texts.append((Severity.CRITICAL, ("FTC: landing: " if self.active else "FTC: monitor only: ")
                           + f"hover infeasible with the estimated effectiveness ({verdict.reason})"))
             return True
-        if self.state in (FtcState.NOMINAL, FtcState.SUSPECT):
-            self.state = FtcState.FAULT
-            texts.append((Severity.WARNING, "FTC: rotor fault, hover feasible: fault-tolerant gains"
-                          if self.active else "FTC: rotor fault, hover feasible (monitor only)"))
         return False
