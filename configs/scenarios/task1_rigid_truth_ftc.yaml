@@ -17,7 +17,7 @@ faults:
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # measured in process 2026-12-20 (bench/ftc_campaign.py task1): x 6.45, y 3.26, z 0.12, psi 0.13
+expectations:   # mq-scenario run 2026-12-20, with the manoeuvre guard: x 7.01, y 3.28, z 0.125, psi 0.127
   no_crash: true
   mission_completed: true
   iae_max: {x: 8.0, y: 4.5, z: 0.3, psi: 0.3}
