@@ -6,6 +6,10 @@ with the raw IMU, turns its decisions into operator texts, and decides
 - the gain set: ``healthy`` (fast gains) until a rotor is degraded or lost,
   then ``fault`` (the fault-tolerant bounds), switched in the same step as the
   decision (issue 10: the fast gains crash unless switched within ~30 ms);
+  ``severe`` (tighter bounds, <controller>_severe.yaml) once a LOST peripheral rotor's
+  k_hat is below ``severe_k``, latched until every rotor is healthy again: the
+  fault-tolerant bounds brake with Task 1's 0.02 N m (beta 0.95), not with the
+  0.012 N m of beta 0.97 (measured, configs/campaigns/task1_ftc_survival.yaml);
 - the allocation's effectiveness: k_hat of every DEGRADED rotor, 1 else. A LOST
   rotor is left at 1: dividing its W^2 by k < 0.25 commands it at W_max, and the
   allocator's momentum null (autopilot/allocation) then no longer holds - measured
@@ -13,22 +17,39 @@ with the raw IMU, turns its decisions into operator texts, and decides
   leaving them at 1 flies x IAE 7.0; the controller's adaptation takes the rest;
 - a feasibility verdict for yaw-holding hover with the ESTIMATED k (as
   ``mq-sim feasibility`` asks of the true beta; autopilot/fdi/feasibility.py);
-  infeasible -> the commander is asked to land (a controlled descent), with
-  a CRITICAL text saying why, and a lost peripheral rotor's partner is switched
+  infeasible for ``infeasible_confirm_s`` at every estimator update (the estimate of a
+  rotor just declared lost still swings: Task 1 on the EKF, seeds 24 and 25 of 30, was
+  judged infeasible at the decision with k_hat 0.02 / 0.07 and landed or fell) -> the
+  commander is asked to land (a controlled descent), with a CRITICAL text saying why, and a lost peripheral rotor's partner is switched
   off for the descent (see _transition);
 - the relaxed hover (issue 11): SPIN, with ``spin_k`` the rotors the vehicle flies
   (autopilot/control/spin.py), when the vehicle can spin - each LOST peripheral rotor
   and its partner off leave exactly one peripheral pair and the coaxial pair
-  (mqshared/relaxed_hover.py relaxed_pattern) - and either the verdict is infeasible
-  (instead of LANDING) or a peripheral rotor has been LOST for ``spin_confirm_s`` with
-  no second decision that leaves no pair (_spin_rule says why).
+  (mqshared/relaxed_hover.py relaxed_pattern) - and either the confirmed verdict is
+  infeasible (instead of LANDING) or a peripheral rotor has been LOST for ``spin_confirm_s``
+  with no second decision that leaves no pair (_spin_rule says why).
 States: NOMINAL -> SUSPECT (the estimator's innovation jumped beyond
 ``suspect_sigma``: the fault-tolerant gains at once, a window after the fault,
 before any decision; back to NOMINAL after ``suspect_hold_s`` without one) ->
-FAULT (a rotor degraded/lost, hover feasible) -> LANDING (infeasible; latched
-for the flight) or SPIN (infeasible, relaxed hover possible; latched for the flight). A rotor that recovers brings FAULT back
+FAULT (a rotor degraded/lost, hover feasible) -> LANDING (infeasible throughout
+infeasible_confirm_s; latched for the flight) or SPIN (the same, or the spin rule, with a
+relaxed hover possible; latched for the flight). A rotor that recovers brings FAULT back
 to NOMINAL (and the fast gains) only when every rotor is healthy again.
 Every transition is a text (the vehicle sends it as STATUSTEXT; the tlog has it).
+
+Manoeuvre guard (``gains_for``, active only): the fast gains fly the healthy vehicle
+EXCEPT for ``guard_s`` after the reference velocity jumps (a mission corner: the
+reference's velocity change beyond ``guard_accel_m_s2`` over one step). Why, measured
+(bench/ftc_campaign.py task1_ekf, seed 2): Task 1's faults strike 40 ms into the 15 s
+corner. The fast gains then accelerate the corner's rotation hard (roll/pitch torque
+commands of 3-4 N m, ten times what the rotors give) and meant to brake it with the
+rotors that are now lost; the 0.02 N m left brakes 0.5 rad/s at 0.6 rad/s^2, pitch
+reaches 0.5 rad and the vehicle drifts away. Switched to the fault-tolerant gains 20 ms
+BEFORE the fault it flies on (x IAE 7.6), 4 ms AFTER it (one control period, faster
+than any detector) it drifts (131): no detector can save the fast gains there. The
+guard keeps the corners' first 150 ms on the fault-tolerant gains (healthy Task 1 on
+truth: x IAE 1.31 instead of 1.00) so that a fault may come at any time. It is a gain
+schedule, not a fault state: no text.
 
 ``active`` False: monitor only (estimate, decisions, texts, health bit), no
 gain switch, no effectiveness to the allocator, no landing.
@@ -36,6 +57,7 @@ Must not: import pymavlink, sockets, clocks or files, or print.
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from enum import Enum
 
@@ -65,7 +87,7 @@ class FaultStatus:
     estimate: EffectivenessEstimate
     health: tuple[RotorHealth, ...]
     state: FtcState
-    gain_set: str                       # "healthy" or "fault"
+    gain_set: str                       # "healthy", "fault" or "severe"
     effectiveness: tuple[float, ...]    # for the allocator (1 = nominal)
     texts: tuple[tuple[Severity, str], ...]
     land: bool                          # ask the commander to land now (once)
@@ -80,7 +102,8 @@ class FaultManager:
     def __init__(self, airframe: Airframe, period_s: float, active: bool = False,
                  estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
                  min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
-                 relaxed_hover: bool = True, spin_confirm_s: float = 0.3):
+                 guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04,
+                 infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3):
         self.airframe = airframe
         self.active = active
         self._relaxed_hover = relaxed_hover
@@ -90,6 +113,10 @@ class FaultManager:
         self._min_torque_nm = min_torque_nm
         self._suspect_sigma = suspect_sigma
         self._suspect_hold_us = round(suspect_hold_s * 1e6)
+        self._guard_us = round(guard_s * 1e6)
+        self._guard_accel = guard_accel_m_s2
+        self._severe_k = severe_k
+        self._confirm_us = round(infeasible_confirm_s * 1e6)
         self.reset()
 
     def reset(self) -> None:
@@ -99,8 +126,12 @@ class FaultManager:
         self.status = None
         self._suspect_since = 0
         self._off = set()
+        self._v_ref = None                  # (time_usec, reference velocity) of the last gains_for
+        self._guard_until = -1
+        self._severe = False
+        self._infeasible_since = None       # time_usec the current infeasible verdict began
         self._spin_k = None
-        self._lost_since = None          # (time_usec, the LOST peripheral rotors) of the spin rule
+        self._lost_since = None             # (time_usec, the LOST peripheral rotors) of the spin rule
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -119,8 +150,11 @@ class FaultManager:
             else:
                 texts.append((Severity.NOTICE, f"Motor {d.motor} healthy again: effectiveness {d.k:.2f}"))
         health = tuple(self._decisions.health)
-        if changes and self.state not in (FtcState.LANDING, FtcState.SPIN):
-            land = self._transition(est, health, texts)
+        latched = self.state in (FtcState.LANDING, FtcState.SPIN)
+        if changes and not latched:
+            self._transition(est, health, texts)
+        if self._infeasible_since is not None and est.updated and not latched:
+            land = self._confirm_infeasible(est, health, texts)
         self._suspicion(est, time_usec, texts)
         self._spin_rule(time_usec, health, texts)
         if self.state is FtcState.NOMINAL or not self.active:
@@ -129,10 +163,32 @@ class FaultManager:
             eff = tuple(k if h is RotorHealth.DEGRADED else 1.0 for h, k in zip(health, est.k))
             if self.state is FtcState.LANDING:
                 eff = tuple(0.0 if i in self._off else e for i, e in enumerate(eff))
-        gain_set = "fault" if self.active and self.state is not FtcState.NOMINAL else "healthy"
+        if self.state is FtcState.NOMINAL:
+            self._severe = False
+        elif any(h is RotorHealth.LOST and k < self._severe_k for h, k in zip(health[:4], est.k[:4])):
+            self._severe = True
+        gain_set = ("healthy" if not self.active or self.state is FtcState.NOMINAL
+                    else "severe" if self._severe else "fault")
         spin_k = self._spin_k if self.active else None
-        self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active, spin_k)
+        self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active,
+                                  spin_k)
         return self.status
+
+    def gains_for(self, time_usec: int, v_ref_W_m_s) -> str:
+        """The gain set to fly this control step, given the reference velocity (m/s) it tracks:
+        ``fault`` / ``severe`` while the state machine says so, ``fault`` within ``guard_s`` of a reference velocity
+        jump (the manoeuvre guard, module docstring), else ``healthy``. Monitor-only: ``healthy``."""
+        v = (float(v_ref_W_m_s[0]), float(v_ref_W_m_s[1]), float(v_ref_W_m_s[2]))
+        last, self._v_ref = self._v_ref, (time_usec, v)
+        if not self.active:
+            return "healthy"
+        if last is not None and time_usec > last[0]:
+            dv = math.sqrt(sum((a - b) * (a - b) for a, b in zip(v, last[1])))
+            if dv > self._guard_accel * (time_usec - last[0]) * 1e-6:
+                self._guard_until = time_usec + self._guard_us
+        if self.status is not None and self.status.gain_set != "healthy":
+            return self.status.gain_set
+        return "fault" if time_usec < self._guard_until else "healthy"
 
     def _suspicion(self, est, time_usec: int, texts) -> None:
         if self.state is FtcState.NOMINAL and est.surprise > self._suspect_sigma:
@@ -174,22 +230,35 @@ class FaultManager:
         texts.append((Severity.CRITICAL, ("FTC: relaxed hover: " if self.active else "FTC: monitor only: ")
                       + f"{why}: spinning with rotors {off} off"))
 
-    def _transition(self, est, health, texts) -> bool:
+    def _transition(self, est, health, texts) -> None:
         faulty = any(h is not RotorHealth.HEALTHY for h in health)
         if not faulty:
+            self._infeasible_since = None
             if self.state in (FtcState.FAULT, FtcState.SUSPECT):
                 self.state = FtcState.NOMINAL
                 texts.append((Severity.NOTICE, "FTC: every rotor healthy: nominal gains"
                               if self.active else "FTC: every rotor healthy"))
-            return False
+            return
+        if self.state in (FtcState.NOMINAL, FtcState.SUSPECT):
+            self.state = FtcState.FAULT
+            texts.append((Severity.WARNING, "FTC: rotor fault: fault-tolerant gains"
+                          if self.active else "FTC: rotor fault (monitor only)"))
+        if self._infeasible_since is None:
+            self._infeasible_since = est.time_usec      # judged at this and every later update
+
+    def _confirm_infeasible(self, est, health, texts) -> bool:
+        """Hover feasibility with this update's estimate: feasible ends the question (until the
+        next decision), infeasible throughout ``infeasible_confirm_s`` lands."""
         verdict = hover_feasibility(self.airframe, est.k, est.mass_factor, self._min_torque_nm)
-        if not verdict.feasible and self._relaxed_hover:
-            lost = [i for i, h in enumerate(health) if h is RotorHealth.LOST]
-            k = relaxed_pattern(self.airframe, lost)
-            if k is not None:
+        if verdict.feasible:
+            self._infeasible_since = None
+            return False
+        if est.time_usec - self._infeasible_since >= self._confirm_us:
+            self._infeasible_since = None
+            k = relaxed_pattern(self.airframe, [i for i, h in enumerate(health) if h is RotorHealth.LOST])
+            if k is not None and self._relaxed_hover:
                 self._enter_spin(k, f"hover infeasible ({verdict.reason})", texts)
                 return False
-        if not verdict.feasible:
             self.state = FtcState.LANDING
             # A lost peripheral rotor leaves its axis' torque one way only: its partner across
             # the arm is switched off too, so that axis has no torque at all (rotors 1+3 lost
@@ -199,8 +268,4 @@ class FaultManager:
             texts.append((Severity.CRITICAL, ("FTC: landing: " if self.active else "FTC: monitor only: ")
                           + f"hover infeasible with the estimated effectiveness ({verdict.reason})"))
             return True
-        if self.state in (FtcState.NOMINAL, FtcState.SUSPECT):
-            self.state = FtcState.FAULT
-            texts.append((Severity.WARNING, "FTC: rotor fault, hover feasible: fault-tolerant gains"
-                          if self.active else "FTC: rotor fault, hover feasible (monitor only)"))
         return False

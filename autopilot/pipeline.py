@@ -81,6 +81,8 @@ class ControlPipeline:
         fault = self._fault_step(time_usec, sample, estimate)
         thrust = self._wrench.thrust_n if self._flying and self._wrench is not None else 0.0
         out = self.commander.update(t_s, estimate, thrust, now_wall_s)
+        if self._ftc:           # the fault manager's gain set, with its manoeuvre guard
+            self._use_gains(self.fault_manager.gains_for(time_usec, out.reference.v_W_m_s))
         flying, alloc = out.armed and not out.idle, None
         if flying:
             controller, allocator = self._spin or (self.controller, self.allocator)
@@ -113,7 +115,6 @@ class ControlPipeline:
             if not result.ok:
                 c.note(f"FTC: landing refused: {result.reason}", Severity.CRITICAL)
         if self._ftc:
-            self._use_gains(fdi.gain_set)
             self.allocator.set_effectiveness(fdi.effectiveness)
         return fdi
 
