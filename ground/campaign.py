@@ -260,7 +260,7 @@ def verdict(campaign: Campaign, report: dict) -> tuple[bool, str | None, list[di
     checks = list(report["expectations"]) if campaign.scenario_expectations else []
     checks += [{**c, "name": "success." + c["name"]} for c in
                judge(campaign.success, report["iae"], report["max_abs_error"], report["crashed"],
-                     report["completed"])]
+                     report["completed"], report.get("max_horizontal_error_m"))]
     failed = [c["name"] for c in checks if not c["passed"]]
     if any(name.endswith("no_crash") for name in failed):
         return False, f"crash: {report['crash_reason']}", checks

@@ -102,9 +102,11 @@ def iae_from_log(log: FlightLog, t0_s: float | None = None, duration_s: float | 
                          f"overlap over [{t[0]:g}, {t[-1]:g}] s)")
     iae, peak = iae_per_axis(t, err, start, stop)
     inside = (t >= start) & (t <= stop)
+    horizontal = np.sqrt(err[inside, 0] ** 2 + err[inside, 1] ** 2)
     return {
         "iae": iae,
         "max_abs_error": peak,
+        "max_horizontal_error_m": float(horizontal.max()) if len(horizontal) else math.nan,
         "tilt_iae_bound": tilt_iae_lower_bound(log.ref_t_s, log.ref_p_W_m, log.ref_yaw_rad, start, stop),
         "estimate_error_iae": estimate_error_iae(log, start, stop),
         "t0_s": start,

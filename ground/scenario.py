@@ -98,6 +98,9 @@ class Expectations:
     # max_error and max_error_min judged from this time (s after the mission start) to the end
     # of the window instead of over all of it (e.g. 5 s after a fault); null = the whole window
     max_error_from_s: float | None = field(default=None, metadata={"min": 0.0})
+    # the largest horizontal distance sqrt(e_x^2 + e_y^2) from the reference (m), over the
+    # same part of the window as max_error; null = not judged
+    max_horizontal_error: float | None = field(default=None, metadata={"min": 0.0})
     # the vehicle said "Disarmed: landed" (its land detector, after the mission's landing)
     landed_and_disarmed: bool = False
     # the vehicle's position estimate against the truth (report.json estimate_error_iae)
@@ -202,7 +205,8 @@ def sim_wind_args(scn: Scenario) -> list[str]:
             "--wind-turb", repr(w.turbulence), "--drag-area", repr(w.drag_area_m2)]
 
 
-def judge(exp: Expectations, iae: dict, max_abs_error: dict, crashed: bool, completed: bool) -> list[dict]:
+def judge(exp: Expectations, iae: dict, max_abs_error: dict, crashed: bool, completed: bool,
+          max_horizontal_error_m: float | None = None) -> list[dict]:
     """[{name, limit, value, passed}] for every expectation the scenario states."""
     out = []
     if exp.no_crash:
@@ -220,6 +224,10 @@ def judge(exp: Expectations, iae: dict, max_abs_error: dict, crashed: bool, comp
             value = values.get(axis)
             passed = value is not None and math.isfinite(value) and (value <= limit if at_most else value >= limit)
             out.append({"name": f"{label}.{axis}", "limit": limit, "value": value, "passed": passed})
+    if exp.max_horizontal_error is not None:
+        v = max_horizontal_error_m
+        ok = v is not None and math.isfinite(v) and v <= exp.max_horizontal_error
+        out.append({"name": "max_horizontal_error", "limit": exp.max_horizontal_error, "value": v, "passed": ok})
     return out
 
 

@@ -277,9 +277,9 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
     completed = len(items) > 0 and (len(items) - 1) in reached
     crashed = bool(summary["crashed"])
     exp = scn.expectations
-    late = (result["max_abs_error"] if exp.max_error_from_s is None
-            else iae_from_log(log, t0 + exp.max_error_from_s, scn.duration_s - exp.max_error_from_s)["max_abs_error"])
-    checks = judge(exp, result["iae"], late, crashed, completed)
+    late = (result if exp.max_error_from_s is None
+            else iae_from_log(log, t0 + exp.max_error_from_s, scn.duration_s - exp.max_error_from_s))
+    checks = judge(exp, result["iae"], late["max_abs_error"], crashed, completed, late["max_horizontal_error_m"])
     if exp.landed_and_disarmed:
         disarmed = any(text.startswith("Disarmed: landed") for _, text in log.events)
         checks.append({"name": "landed_and_disarmed", "limit": True, "value": disarmed, "passed": disarmed})
@@ -293,6 +293,7 @@ def _report(scn: Scenario, items, controller, estimator, seed, out: Path, summar
         "noise": scn.noise, "duration_s": scn.duration_s, "mission_start_s": t0,
         "window_s": [result["t0_s"], result["t0_s"] + result["duration_s"]],
         "iae": result["iae"], "max_abs_error": result["max_abs_error"], "units": result["units"],
+        "max_horizontal_error_m": result["max_horizontal_error_m"],
         "tilt_iae_bound": result["tilt_iae_bound"], "windows": _windows(log, t0, opts.windows),
         "estimate_error_iae": result["estimate_error_iae"],
         "crashed": crashed, "crash_reason": summary["crash_reason"],

@@ -84,12 +84,15 @@ def test_iae_matches_the_analytic_answer(tlog):
     assert r["max_abs_error"]["y"] == pytest.approx(0.5, abs=1e-5)
     assert r["max_abs_error"]["psi"] == pytest.approx(0.1, abs=1e-5)
     assert r["samples"] == 901
+    # the horizontal distance: x 0.1 m and y 0.5 m together at the window's end
+    assert r["max_horizontal_error_m"] == pytest.approx(math.hypot(0.1, 0.5), abs=1e-5)
 
 
 def test_iae_window_arguments(tlog):
     r = compute_iae(tlog, t0_s=5.0, duration_s=10.0)
     assert r["iae"]["x"] == pytest.approx(1.0, abs=1e-4)
     assert r["iae"]["y"] == pytest.approx(1.25, abs=1e-4)      # |0.05 (t - 10)| over 5..15 s
+    assert r["max_horizontal_error_m"] == pytest.approx(math.hypot(0.1, 0.25), abs=1e-5)
     clipped = compute_iae(tlog, t0_s=15.0, duration_s=100.0)
     assert clipped["duration_s"] == pytest.approx(5.0)
     with pytest.raises(ValueError, match="holds no data"):

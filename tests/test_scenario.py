@@ -83,6 +83,10 @@ def test_judge_max_and_min_forms():
     assert checks == {"no_crash": True, "mission_completed": True, "iae_max.x": True, "max_error_min.y": True}
     bad = {c["name"]: c["passed"] for c in judge(exp, dict(iae, x=math.nan), dict(err, y=1.0), True, False)}
     assert not any(bad.values())
+    planar = Expectations(max_horizontal_error=1.0)
+    assert [c["passed"] for c in judge(planar, iae, err, False, True, 0.9)] == [True, True]
+    assert [c["passed"] for c in judge(planar, iae, err, False, True, 1.1)] == [True, False]
+    assert [c["passed"] for c in judge(planar, iae, err, False, True, None)] == [True, False]
 
 
 @pytest.mark.e2e

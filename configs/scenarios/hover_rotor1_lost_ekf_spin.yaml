@@ -16,10 +16,11 @@ seed: 1
 initial_yaw_rad: -0.8
 faults:
   - {t_s: 30.0, motor: 1, loss: 1.0}
-expectations:   # issue 11's done-when: from 5 s after the loss, |x|, |y| < 0.35 m (so the horizontal
-  # error is < 0.5 m), |z| < 0.3 m; the mission's landing is reached and the vehicle disarms.
+expectations:   # issue 11's done-when: from 5 s after the loss the horizontal error < 0.5 m and
+  # |z| < 0.3 m; the mission's landing is reached and the vehicle disarms.
   no_crash: true
   mission_completed: true
   max_error_from_s: 35.0
-  max_error: {x: 0.35, y: 0.35, z: 0.3}
+  max_horizontal_error: 0.5
+  max_error: {z: 0.3}
   landed_and_disarmed: true

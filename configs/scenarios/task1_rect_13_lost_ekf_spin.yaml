@@ -16,8 +16,9 @@ initial_yaw_rad: 0.0
 faults:
   - {t_s: 8.0, motor: 1, loss: 1.0}
   - {t_s: 8.0, motor: 3, loss: 1.0}
-expectations:   # measured 2026-12-20: every item reached, max |x| 0.51 m, |y| 0.50 m over the
-  # window (so the horizontal error stays below 0.72 m; the issue asks < 1.0 m), |z| 0.07 m
+expectations:   # issue 11's done-when: every item reached and the worst horizontal error over the
+  # window < 1.0 m (measured 2026-12-20, seed 1: max |x| 0.51 m, |y| 0.50 m, |z| 0.07 m)
   no_crash: true
   mission_completed: true
-  max_error: {x: 0.7, y: 0.7, z: 0.3}
+  max_horizontal_error: 1.0
+  max_error: {z: 0.3}
