@@ -17,12 +17,15 @@ default) and ``dask`` (distributed.Client on ``address``, or a LocalCluster of
 ``workers`` processes when none is given); both call the same run_one.
 Each run is one mq-scenario run (ground/scenario_run.py) with its own ports (bound on
 0 and learnt), so runs side by side never clash; in-process transport by default:
-one program per run, which computes in one process (no busy-polling pair).
+each worker slot keeps one long-lived harness program (ground/campaign_worker.py) that
+flies its runs one after another in one process (no busy-polling pair, no start-up per run).
 """
 from __future__ import annotations
 
+import atexit
 import csv
 import json
+import multiprocessing.util
 import os
 import shutil
 import sys
@@ -30,6 +33,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from ground.campaign_worker import HarnessWorker
 from ground.campaign import GRID_AXES, Plan, apply_params, cell_label, summarize, verdict
 from ground.errors import GroundError
 from ground.scenario import load_scenario
@@ -61,20 +65,47 @@ def default_workers(transport: str) -> int:
 
 # ---- one run (in a worker) ----------------------------------------------------------------------
 
+_WORKER: tuple[int, HarnessWorker] | None = None   # (pid, this process's long-lived harness)
+_RETRIES = 1                                # a run whose worker died is flown again this often
+
+
+def _worker() -> HarnessWorker:
+    global _WORKER
+    if _WORKER is None or _WORKER[0] != os.getpid():     # a forked child never shares its parent's
+        worker = HarnessWorker()
+        # End it with this process (a pool's or a Dask worker), not only at the end of its input.
+        multiprocessing.util.Finalize(worker, worker.close, exitpriority=10)
+        atexit.register(worker.close)
+        _WORKER = (os.getpid(), worker)
+    return _WORKER[1]
+
+
 def run_one(job: dict) -> dict:
-    """Fly one run of a campaign and return its runs.jsonl record (never raises for a failed run)."""
+    """Fly one run of a campaign and return its runs.jsonl record (never raises for a failed run).
+    In-process runs are flown by this process's long-lived harness worker (ground/campaign_worker.py);
+    a run during which it died is flown again by a new one (``worker_restarts`` counts them)."""
     t0 = time.monotonic()
     out = Path(job["out_dir"]) / "runs" / job["run_id"]
     rec = {"run_id": job["run_id"], "cell": job["cell"], "params": job["params"], "error": None}
-    try:
-        base, items = load_scenario(job["scenario_file"])
-        scn = apply_params(base, job["params"], Path(job["base_dir"]))
-        report = run_scenario(scn, items, RunOptions(out, figures=False, transport=job["transport"],
-                                                     windows=tuple(map(tuple, job.get("windows", ())))))
-    except (GroundError, ValueError, ConfigError, OSError) as exc:
-        rec.update(passed=False, failure=f"error: {exc}", error=str(exc), wall_s=round(time.monotonic() - t0, 3),
-                   log_dir=str(out))
-        return rec
+    worker = _worker() if job["transport"] == "inprocess" else None
+    restarts = 0
+    while True:
+        crashes = worker.crashes if worker else 0
+        try:
+            base, items = load_scenario(job["scenario_file"])
+            scn = apply_params(base, job["params"], Path(job["base_dir"]))
+            report = run_scenario(scn, items, RunOptions(out, figures=False, transport=job["transport"],
+                                                         windows=tuple(map(tuple, job.get("windows", ()))),
+                                                         harness=worker.launch if worker else None))
+            break
+        except (GroundError, ValueError, ConfigError, OSError) as exc:
+            if worker and worker.crashes > crashes and restarts < _RETRIES:
+                restarts += 1
+                continue
+            rec.update(passed=False, failure=f"error: {exc}", error=str(exc), worker_restarts=restarts,
+                       wall_s=round(time.monotonic() - t0, 3), log_dir=str(out))
+            return rec
+    rec["worker_restarts"] = restarts
     passed, failure, checks = verdict(job["campaign"], report)
     keep = job["keep_logs"] or not passed
     if not keep:

@@ -31,6 +31,7 @@ import sys
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
 from ground.connection import Connection
 from ground.errors import GroundError
@@ -64,6 +65,9 @@ class RunOptions:
     transport: str = "udp"              # TRANSPORTS: two programs over UDP, or one (mqharness)
     gcs_listen_port: int | None = None  # the vehicle's port for more ground peers (None: any free one)
     windows: tuple[tuple[float, float], ...] = ()   # extra IAE windows, s after the mission start
+    # inprocess only: starts the harness for (its options, DIR) and returns it as a _Child-like
+    # object; None: a fresh python -m mqharness.run (campaigns pass a long-lived worker's).
+    harness: Callable | None = None
 
 
 # udp: the sim and the autopilot as two programs over the HIL link; inprocess: both in
@@ -147,8 +151,7 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
         vehicle_args += ["--ftc"] if scn.ftc else []
         if opts.transport == "inprocess":
             # One program hosts both; it holds the flight until the start line, serving the upload.
-            ap = sim = _Child("harness", [py, "-m", "mqharness.run", *vehicle_args, "--sim", *sim_args], out,
-                              start_line=True)
+            ap = sim = (opts.harness or _fresh_harness)([*vehicle_args, "--sim", *sim_args], out)
         else:
             # The sim loads (imports, configs, plant) and binds, then waits for the start line
             # while the vehicle starts and takes the mission: nothing flies before the upload.
@@ -187,6 +190,10 @@ def run_scenario(scn: Scenario, items, opts: RunOptions) -> dict:
     summary = _sim_summary(scn, sim, out)
     flight_wall_s = time.monotonic() - wall0
     return _report(scn, items, controller, estimator, seed, out, summary, wall0, flight_wall_s, opts)
+
+
+def _fresh_harness(argv: list[str], out: Path) -> _Child:
+    return _Child("harness", [sys.executable, "-m", "mqharness.run", *argv], out, start_line=True)
 
 
 def _bound_hil_port(scn: Scenario, sim: "_Child") -> int:

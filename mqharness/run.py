@@ -19,6 +19,7 @@ from __future__ import annotations
 import dataclasses
 import gc
 import json
+import os
 import select
 import signal
 import sys
@@ -36,6 +37,44 @@ from sim.link.hil import Pacer, RunSummary
 
 _TICK_S = 0.02           # wall-time housekeeping period, as autopilot/app.py
 _SIM_SPLIT = "--sim"
+
+
+class Lines:
+    """Lines from a file descriptor, read with os.read so that select() and the buffer agree
+    (a buffered file's readline() may hold the next line where select() cannot see it)."""
+
+    def __init__(self, fd: int):
+        self.fd = fd
+        self._buf = b""
+        self.eof = False
+
+    def fileno(self) -> int:
+        return self.fd
+
+    def take(self) -> bytes | None:
+        """A whole buffered line (with its newline), b"" at the end of input, else None."""
+        if b"\n" in self._buf:
+            line, self._buf = self._buf.split(b"\n", 1)
+            return line + b"\n"
+        return b"" if self.eof else None
+
+    def read_ready(self) -> bytes | None:
+        """Read what select() said is there (one os.read), then take()."""
+        chunk = os.read(self.fd, 65536)
+        self.eof = self.eof or not chunk
+        self._buf += chunk
+        return self.take()
+
+    def get(self, timeout_s: float) -> bytes | None:
+        """The next line (b"" at the end of input), or None if none came within ``timeout_s``."""
+        deadline = time.monotonic() + timeout_s
+        line = self.take()
+        while line is None:
+            left = deadline - time.monotonic()
+            if left <= 0.0 or not select.select((self.fd,), (), (), left)[0]:
+                return None
+            line = self.read_ready()
+        return line
 
 
 class Harness:
@@ -58,18 +97,19 @@ class Harness:
     def _tick(self, now: float) -> None:
         self._out(self.pair.to_sim(self.pair.vehicle.on_wall_tick(now), now), now, hold=False)
 
-    def wait_for_start_line(self) -> bool:
-        """Serve the ground (mission uploads) until a line comes on stdin; False on EOF or stop."""
-        while not self.stop_requested:
-            ready = select.select((self.ground.link, sys.stdin), (), (), _TICK_S)[0]
+    def wait_for_start_line(self, lines: Lines) -> bool:
+        """Serve the ground (mission uploads) until a line comes on ``lines``; False on EOF or stop."""
+        line = lines.take()
+        while not self.stop_requested and line is None:
+            ready = select.select((self.ground.link, lines), (), (), _TICK_S)[0]
             now = time.monotonic()
             if self.ground.link in ready:
                 self._serve_ground(now)
             self._tick(now)
             self.ground.send_when_due(now)
-            if sys.stdin in ready:
-                return bool(sys.stdin.readline())
-        return False
+            if lines in ready:
+                line = lines.read_ready()
+        return bool(line) and not self.stop_requested
 
     def run(self) -> RunSummary:
         pair, ground = self.pair, self.ground
@@ -114,39 +154,55 @@ def _split(argv: list[str]) -> tuple[list[str], list[str]]:
     return vehicle_argv, sim_argv
 
 
-def main(argv: list[str] | None = None) -> int:
-    argv = sys.argv[1:] if argv is None else list(argv)
+def build(argv: list[str]):
+    """The harness for these options and its sim options; ConfigError or ValueError for bad
+    input, LinkError when the ground socket cannot be opened. Everything a run holds is
+    made here, from the options alone: a long-lived worker (mqharness/worker.py) that
+    builds run after run this way flies each as a fresh program would."""
+    vehicle_argv, sim_argv = _split(argv)
+    vargs = vehicle_cli.parser().parse_args(vehicle_argv)
+    sargs = sim_cli.run_parser().parse_args(sim_argv)
+    settings = vehicle_cli.settings_from_args(vargs)
+    _config, sim = sim_cli.simulation_from_args(sargs)
+    gcs, listen = parse_endpoint(vargs.gcs), parse_endpoint(vargs.gcs_listen, listen=True)
+    ground = GroundPort(gcs, listen)
+    say([f"{settings.controller} controller, {settings.estimator} estimator; in-process sim, "
+         f"ground tools to {gcs[0]}:{gcs[1]} and on {listen[0]}:{listen[1]}"])
+    return Harness(LockstepPair(sim, Vehicle(settings)), ground, sargs.speedup, sargs.duration), sargs
+
+
+def fly(argv: list[str], lines: Lines, on_harness=lambda harness: None) -> int:
+    """One run of the program (its exit code), the start line read from ``lines``;
+    ``on_harness`` is told the harness before it flies (for signal handlers)."""
     try:
-        vehicle_argv, sim_argv = _split(argv)
-        vargs = vehicle_cli.parser().parse_args(vehicle_argv)
-        sargs = sim_cli.run_parser().parse_args(sim_argv)
-        settings = vehicle_cli.settings_from_args(vargs)
-        _config, sim = sim_cli.simulation_from_args(sargs)
-        gcs, listen = parse_endpoint(vargs.gcs), parse_endpoint(vargs.gcs_listen, listen=True)
+        harness, sargs = build(argv)
     except (ConfigError, ValueError) as exc:
         print(f"mq-harness: {exc}", file=sys.stderr)
         return 2
-    try:
-        ground = GroundPort(gcs, listen)
     except LinkError as exc:
         print(f"mq-harness: {exc}", file=sys.stderr)
         return 1
-    harness = Harness(LockstepPair(sim, Vehicle(settings)), ground, sargs.speedup, sargs.duration)
-    for sig in (signal.SIGINT, signal.SIGTERM):
-        signal.signal(sig, lambda *_: setattr(harness, "stop_requested", True))
+    on_harness(harness)
     try:
-        say([f"{settings.controller} controller, {settings.estimator} estimator; in-process sim, "
-             f"ground tools to {gcs[0]}:{gcs[1]} and on {listen[0]}:{listen[1]}"])
-        if sargs.start_on_stdin and not harness.wait_for_start_line():
+        if sargs.start_on_stdin and not harness.wait_for_start_line(lines):
             print("mq-harness: standard input closed before the start line: not starting", file=sys.stderr)
             return 1
         summary = harness.run()
     finally:
-        ground.close()
+        harness.ground.close()
     if sargs.summary:
         Path(sargs.summary).write_text(json.dumps(dataclasses.asdict(summary)) + "\n")
     say([f"stopped at sim time {harness.pair.vehicle.sim_time_s:.3f} s"])
     return 1 if summary.crashed else 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+
+    def on_harness(harness: Harness) -> None:
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, lambda *_: setattr(harness, "stop_requested", True))
+    return fly(argv, Lines(0), on_harness)      # fd 0: standard input
 
 
 if __name__ == "__main__":
