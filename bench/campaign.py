@@ -5,13 +5,19 @@
    real-time factor of each (the sim's own, lockstep only), the whole command's wall time and
    the CPU seconds of its programs (getrusage of the children: the UDP pair busy-polls in both
    programs, the in-process one computes in one), and whether the reports agree (timings aside).
-2. A ``--runs``-run Task 1 campaign (AT2FBC over seeds 1..N, in-process) with ``--workers 1``
-   and then ``--workers 2``: wall times, ``efficiency=`` wall(2) / wall(1) (goal <= 0.6 on 2
-   cores), the same results either way, and runs per core-minute (start-up included, from the
-   2-worker run: runs / (wall minutes x 2 cores); goal >= 20).
-The machine is shared: the load average is printed before and after. Figures are printed last.
+2. A ``--runs``-run Task 1 campaign (AT2FBC over seeds 1..N, in-process, the issue's 33 s of
+   sim time per run: bench/pair.py's 30 s window scenario) with ``--workers 1`` and then
+   ``--workers 2``, each flown twice side by side: ``before``, a fresh ``python -m
+   mqharness.run`` per run (CampaignOptions.reuse_harness=False, the earlier code path), and
+   ``after``, one long-lived harness worker per slot (mqharness/worker.py, the default):
+   wall times, ``efficiency=`` wall(2) / wall(1) (goal <= 0.6 on 2 cores), the same results
+   every way, and runs per core-minute (start-up included, from the 2-worker run: runs /
+   (wall minutes x 2 cores); goal >= 20). ``--no-before`` skips the earlier code path.
+Each campaign is the whole command's wall time (a Python process that imports the ground,
+runs the campaign and writes its summary). The machine is shared: the load average is
+printed before and after. Figures are printed last, after/before.
 
-    python bench/campaign.py [--repeats 2] [--runs 40]
+    python bench/campaign.py [--repeats 2] [--runs 40] [--no-before]
 """
 from __future__ import annotations
 
@@ -26,8 +32,22 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "bench"))
+from pair import thirty_s_scenario  # noqa: E402  (bench/ is not a package)
+
 SCENARIO = ROOT / "configs" / "scenarios" / "task1_rigid_ekf.yaml"
 TIMINGS = {"rtf", "flight_wall_s", "wall_s"}
+# The campaign through the Python API, so that the earlier code path (a program per run) can be chosen.
+CAMPAIGN = """
+import sys
+from pathlib import Path
+from ground.campaign import load_campaign
+from ground.campaign_run import CampaignOptions, run_campaign
+spec, out, workers, reuse = sys.argv[1:]
+result = run_campaign(load_campaign(spec), CampaignOptions(Path(out), workers=int(workers),
+                                                           reuse_harness=reuse == "1"))
+sys.exit(0 if result["done"] == result["total"] else 1)
+"""
 
 
 def _children_cpu_s() -> float:
@@ -47,24 +67,26 @@ def fly(transport: str, out: Path) -> dict:
             "report": {k: v for k, v in report.items() if k not in TIMINGS}}
 
 
-def campaign(path: Path, out: Path, workers: int) -> tuple[float, dict]:
-    t0 = time.monotonic()
-    proc = subprocess.run([sys.executable, "-m", "ground.scenario_cli", "campaign", str(path), "--out", str(out),
-                           "--workers", str(workers)], capture_output=True, text=True, timeout=3600)
-    wall = time.monotonic() - t0
+def campaign(path: Path, out: Path, workers: int, reuse: bool) -> tuple[float, dict, float]:
+    """(wall s, {run_id: results}, CPU s of the command and every program it started)."""
+    cpu0, t0 = _children_cpu_s(), time.monotonic()
+    proc = subprocess.run([sys.executable, "-c", CAMPAIGN, str(path), str(out), str(workers), str(int(reuse))],
+                          capture_output=True, text=True, timeout=3600, cwd=ROOT)
+    wall, cpu = time.monotonic() - t0, _children_cpu_s() - cpu0
     if proc.returncode != 0:
         raise SystemExit(f"campaign --workers {workers} failed: {proc.stderr.strip()[-500:]}")
     records = {}
     for line in (out / "runs.jsonl").read_text().splitlines():
         rec = json.loads(line)
         records[rec["run_id"]] = (rec["passed"], rec["iae"], rec["max_abs_error"])
-    return wall, records
+    return wall, records, cpu
 
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--repeats", type=int, default=2)
     ap.add_argument("--runs", type=int, default=40)
+    ap.add_argument("--no-before", action="store_true", help="skip the earlier code path (a program per run)")
     args = ap.parse_args()
     load0 = os.getloadavg()
     tmp = Path(tempfile.mkdtemp(prefix="bench_campaign_"))
@@ -74,12 +96,16 @@ def main() -> int:
             flights[transport].append(fly(transport, tmp / f"{transport}{k}"))
     same_report = all(f["report"] == flights["udp"][0]["report"] for t in flights for f in flights[t])
     spec = tmp / "task1_seeds.yaml"
-    spec.write_text(f"name: bench_task1_seeds\nscenarios: [{SCENARIO}]\n"
+    spec.write_text(f"name: bench_task1_seeds\nscenarios: [{thirty_s_scenario(tmp)}]\n"
                     f"grid: {{seed: [{', '.join(str(s) for s in range(1, args.runs + 1))}]}}\n"
                     "scenario_expectations: false\n")
-    wall1, rec1 = campaign(spec, tmp / "w1", 1)
-    wall2, rec2 = campaign(spec, tmp / "w2", 2)
+    ways = ("after",) if args.no_before else ("before", "after")
+    camp = {}                           # (way, workers) -> (wall s, records); interleaved
+    for workers in (1, 2):
+        for way in ways:
+            camp[way, workers] = campaign(spec, tmp / f"{way}{workers}", workers, way == "after")
     load1 = os.getloadavg()
+    same_runs = all(rec == camp["after", 1][1] for _, rec, _ in camp.values())
 
     def med(values):
         values = sorted(values)
@@ -93,13 +119,26 @@ def main() -> int:
               + ", ".join(f"{f['wall']:.2f}" for f in flights[t]) + " s; programs' cpu "
               + ", ".join(f"{f['cpu']:.2f}" for f in flights[t]) + " s")
     print(f"reports identical across transports and repeats (timings aside): {same_report}")
-    print(f"campaign of {args.runs} Task 1 runs: --workers 1 {wall1:.1f} s, --workers 2 {wall2:.1f} s; "
-          f"identical results: {rec1 == rec2}")
+    for way in ways:
+        (w1, _, c1), (w2, _, c2) = camp[way, 1], camp[way, 2]
+        print(f"campaign of {args.runs} Task 1 runs (33 s sim each), {way:6s}: --workers 1 {w1:.1f} s, "
+              f"--workers 2 {w2:.1f} s wall; CPU {c1 / args.runs:.2f}, {c2 / args.runs:.2f} s per run "
+              f"({60.0 * args.runs / c2:.1f} runs per CPU-minute with 2 workers: the rate the cores "
+              "would give if they were ours alone)")
+    print(f"identical results run for run, every campaign: {same_runs}")
     print(f"inprocess_rtf_ratio={rtf_i / rtf_u:.2f} (udp {rtf_u:.1f}, inprocess {rtf_i:.1f}; goal >= 2)")
     print(f"busy_poll_cpu_ratio={med([f['cpu'] for f in flights['udp']]) / med([f['cpu'] for f in flights['inprocess']]):.2f} "
           "(UDP pair's CPU seconds / in-process, same flight)")
-    print(f"runs_per_core_minute={args.runs / (wall2 / 60.0) / 2:.1f} (goal >= 20)")
-    print(f"efficiency={wall2 / wall1:.2f} (goal <= 0.6)")
+
+    def rate(way):
+        return args.runs / (camp[way, 2][0] / 60.0) / 2
+
+    def eff(way):
+        return camp[way, 2][0] / camp[way, 1][0]
+    before = ("" if args.no_before else f"; before {rate('before'):.1f}")
+    print(f"runs_per_core_minute={rate('after'):.1f} (goal >= 20{before})")
+    before = ("" if args.no_before else f"; before {eff('before'):.2f}")
+    print(f"efficiency={eff('after'):.2f} (goal <= 0.6{before})")
     return 0
 
 

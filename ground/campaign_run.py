@@ -54,6 +54,7 @@ class CampaignOptions:
     transport: str = "inprocess"
     keep_logs: bool = False
     windows: tuple[tuple[float, float], ...] = ()   # extra IAE windows (ground/scenario_run.py)
+    reuse_harness: bool = True          # inprocess: a long-lived worker per slot (False: a program per run)
 
 
 def default_workers(transport: str) -> int:
@@ -87,7 +88,7 @@ def run_one(job: dict) -> dict:
     t0 = time.monotonic()
     out = Path(job["out_dir"]) / "runs" / job["run_id"]
     rec = {"run_id": job["run_id"], "cell": job["cell"], "params": job["params"], "error": None}
-    worker = _worker() if job["transport"] == "inprocess" else None
+    worker = _worker() if job["transport"] == "inprocess" and job["reuse_harness"] else None
     restarts = 0
     while True:
         crashes = worker.crashes if worker else 0
@@ -205,7 +206,8 @@ def _job(plan: Plan, run: dict, opts: CampaignOptions) -> dict:
     scn, _ = plan.scenarios[run["params"]["scenario"]]
     return {**run, "scenario_file": scn.source, "campaign": plan.campaign, "base_dir": str(plan.base_dir),
             "out_dir": str(opts.out_dir),
-            "transport": opts.transport, "keep_logs": opts.keep_logs, "windows": [list(w) for w in opts.windows]}
+            "transport": opts.transport, "keep_logs": opts.keep_logs, "windows": [list(w) for w in opts.windows],
+            "reuse_harness": opts.reuse_harness}
 
 
 def _execute(jobs: list[dict], opts: CampaignOptions, finished) -> None:
