@@ -69,6 +69,8 @@ class Worker:
             self.protocol.flush()
             if broken:
                 return 1
+            gc.unfreeze()                       # the run froze its objects (mqharness/run.py);
+            gc.collect()                        # after the answer: the ground need not wait
         return 0
 
     def _one(self, request: dict) -> tuple[int, bool]:
@@ -88,8 +90,6 @@ class Worker:
                 log.flush()
                 sys.stdout, sys.stderr = saved
                 self.harness = None
-        gc.unfreeze()                           # the run froze its objects (mqharness/run.py)
-        gc.collect()
         return code, broken
 
 
