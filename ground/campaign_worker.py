@@ -65,7 +65,11 @@ class HarnessWorker:
 
     def _died(self) -> int:
         self.crashes += 1
-        code = self.proc.wait(_STOP_WAIT_S)
+        try:
+            code = self.proc.wait(_STOP_WAIT_S)
+        except subprocess.TimeoutExpired:       # its output closed, yet it lives on: end it
+            self.proc.kill()
+            code = self.proc.wait(_STOP_WAIT_S)
         self._drop()
         return code
 
