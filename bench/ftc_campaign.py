@@ -165,7 +165,8 @@ def suites(seeds: int = 30):
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("suite", choices=sorted(suites()))
+    ap.add_argument("suite", nargs="?", default="task1", choices=sorted(suites()),
+                    help="which flights (default task1: Task 1 on truth, with and without FTC)")
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--texts", action="store_true", help="print the FDI/FTC texts of each flight")
     ap.add_argument("--seeds", type=int, default=30, help="noise seeds of healthy_ekf and task1_ekf* (1..N)")

@@ -1,12 +1,13 @@
 """Design the spin controller's LQR table (configs/controllers/spin.yaml) offline, with scipy.
 
-    .venv/bin/python bench/spin_gains.py [--check]
+    .venv/bin/python bench/spin_gains.py [--write]
 
 Reads the file's hand-set gains and its ``weights``, solves the continuous LQR of the
 relaxed-hover tilt model (sim/feasibility.py lqr_gains, on the autopilot's NOMINAL
 airframe) at every spin rate of SPIN_RATES for both torque axes and rewrites the
-``table:`` section (everything from that line on). --check only compares and exits 1
-if the file's table differs (tests/test_spin_control.py does the same check).
+``table:`` section (everything from that line on) with --write. Without it (as `make bench`
+runs it) it only compares, and exits 1 if the file's table differs (tests/test_spin_control.py
+checks the same to a relative 1e-7, which LAPACK's last bits on another CPU stay within).
 """
 from __future__ import annotations
 
@@ -43,7 +44,7 @@ def main() -> int:
     text = GAINS.read_text()
     head = text[:text.index("\ntable:") + 1]
     new = head + table_text(load_file(GAINS, SpinGains))
-    if "--check" in sys.argv[1:]:
+    if "--write" not in sys.argv[1:]:
         same = new == text
         print("spin.yaml table: up to date" if same else "spin.yaml table: differs from the weights' design")
         return 0 if same else 1
