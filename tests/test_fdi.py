@@ -70,7 +70,7 @@ def test_task1_faults_are_found_sized_and_told_apart():
     assert min(k[3], k[4], k[6]) > 0.9
 
 
-@pytest.mark.parametrize("motor, beta", [(3, 0.5), (6, 0.3)])
+@pytest.mark.parametrize("motor, beta", [(3, 0.5), (6, 0.3), (6, 0.2), (5, 0.2)])
 def test_single_partial_loss_converges(motor, beta):
     obs = _fly(faults=((15.0, motor, beta),), t_end=18.0)
     k = obs.at(17.0)

@@ -33,7 +33,11 @@ shortfall of roll torque to the right can only be rotor 1, to the left rotor 3
 (likewise 4/2 in pitch). The coaxial pair has the same thrust and opposite
 reaction torques: a loss of rotor 5 is a thrust shortfall WITH a yaw torque of
 one sign, rotor 6 of the other sign, a mass change a thrust shortfall with no
-yaw torque. A loss common to both coaxial rotors is indistinguishable from a
+yaw torque. An abrupt thrust shortfall goes to the mass factor only when the
+yaw innovation of its windows is nearer none than the torque a coaxial rotor's
+loss of that thrust would cause (K'd/K't of it): a small coaxial loss (beta 0.2)
+shows its thrust far beyond ``jump_sigma`` while its yaw torque stays below it.
+A loss common to both coaxial rotors is indistinguishable from a
 mass change (and is flown the same way). Clipping k to [0, k_ceiling] after
 every update is what makes these sign arguments act in the filter; the
 ceiling sits a little above 1 (reported k is at most 1) because a clip AT 1
@@ -282,7 +286,8 @@ class EffectivenessEstimator:
         f.predict((cfg.q_k, cfg.q_k, cfg.q_c), cfg.var_max)
         yaw_p = c0 * sum(self._yaw[i] * kp[i] * xb[i] for i in range(4))
         hy = (c0 * self._yaw[4] * xb[4], c0 * self._yaw[5] * xb[5], 0.0)
-        z = f.update("yaw", hy, y[2] - yaw_p - hy[0] * f.x[0] - hy[1] * f.x[1], self._r_yaw, jump, jv, (0, 1))
+        yaw_residual = y[2] - yaw_p - hy[0] * f.x[0] - hy[1] * f.x[1]
+        z = f.update("yaw", hy, yaw_residual, self._r_yaw, jump, jv, (0, 1))
         k5, k6, c = f.x
         t_p = sum(self._kt[i] * kp[i] * xn[i] for i in range(4))
         t56 = self._kt[4] * k5 * xn[4] + self._kt[5] * k6 * xn[5]
@@ -292,11 +297,15 @@ class EffectivenessEstimator:
         # 40 times the peripherals'): a thrust jump with a yaw jump is theirs, without one
         # it is the mass factor's. The mass factor's jump waits one window: a window that
         # straddles a coaxial fault may show its thrust before its yaw.
-        yaw_jump = abs(z) > jump
         residual = measured - c * (t_p + t56)
         s_thrust = math.sqrt(sum(ht[i] * sum(f.P[i][j] * ht[j] for j in range(3)) for i in range(3))
                              + self._r_thrust)
         thrust_jump = abs(residual) > jump * s_thrust
+        # A thrust jump too small for its yaw torque to pass ``jump_sigma`` (beta 0.2 on a
+        # coaxial rotor: thrust 14 sigma, yaw 2-4) is told apart by the yaw innovation's
+        # SIZE: rotor i's loss of thrust dT comes with the yaw torque dT K'd_i / K't_i,
+        # a mass change with none; the nearer hypothesis wins.
+        yaw_jump = abs(z) > jump or (thrust_jump and self._coaxial_signature(residual, yaw_residual))
         if yaw_jump or not thrust_jump:
             jumpable = (0, 1)
         elif self._mass_jump_pending:
@@ -314,6 +323,12 @@ class EffectivenessEstimator:
                               self._r_pitch, jr)
         self._surprise = max(abs(z1), abs(z2), abs(z))
         return True
+
+    def _coaxial_signature(self, thrust_residual: float, yaw_residual: float) -> bool:
+        """Is the window's yaw innovation nearer what a coaxial rotor's share of this thrust
+        innovation would have caused (rotor 5 or 6) than to none (a mass change)?"""
+        return any(abs(yaw_residual - thrust_residual * self._yaw[i] / self._kt[i]) < abs(yaw_residual)
+                   for i in (4, 5))
 
     def _torque_row(self, f: "_Filter", y: float, ha: float, hb: float, r: float, jump_sigma: float) -> float:
         """Roll or pitch: y = ha k_a + hb k_b (ha, hb already carry the scale factor)."""
