@@ -17,7 +17,8 @@ without a fault, or before its fault).
 
     python bench/ftc_campaign.py SUITE [--jobs 2]
 SUITES: healthy, healthy_ekf, task1, task1_ekf, task1_ekf_ftc (FTC on only), task3, wind, survival,
-fdi, infeasible (see suites() below).
+survival_097_ekf (--seeds N), fdi, infeasible (see suites() below). Each row: the IAE, the largest tilt (deg),
+the largest horizontal error from the path (m), done/open (the mission's last item begun), the end state.
 LAST line: ``ftc_<suite>_failures=<n>`` (flights that broke what the suite checks).
 """
 from __future__ import annotations
@@ -74,7 +75,7 @@ def fly(job: Job) -> dict:
     pair = LockstepPair(sim, vehicle)          # the in-process pair (mqharness), as a scenario flies it
     t_end = START_S + job.run_s
     rows, est_rows, decisions, texts = [], [], [], []
-    tilt_max = 0.0
+    tilt_max = err_max = 0.0
     prev = [RotorHealth.HEALTHY] * 6
     while sim.time_usec * 1e-6 <= t_end + 1e-9 and not sim.plant.crashed:
         truth, t = sim.plant.truth(), sim.time_usec * 1e-6      # what this period's HIL_SENSOR carries
@@ -86,6 +87,7 @@ def fly(job: Job) -> dict:
             ref = out.reference
             rows.append((t, *np.subtract(truth.p_W_m, ref.p_W_m), *truth.euler_rad[:2],
                          math.remainder(truth.euler_rad[2] - ref.yaw_rad, 2.0 * math.pi)))
+            err_max = max(err_max, math.hypot(rows[-1][1], rows[-1][2]))
             if not truth.on_ground:
                 tilt_max = max(tilt_max, math.acos(max(-1.0, min(1.0, math.cos(truth.euler_rad[0])
                                                                    * math.cos(truth.euler_rad[1])))))
@@ -100,7 +102,7 @@ def fly(job: Job) -> dict:
     iae = {ax: float(np.trapezoid(np.abs(a[sel, i + 1]), a[sel, 0])) for i, ax in enumerate(AXES)}
     e = np.array(est_rows)
     return {"job": job, "iae": iae, "crashed": sim.plant.crashed, "crash": sim.plant.crash_reason,
-            "tilt_max_deg": math.degrees(tilt_max), "on_ground": sim.plant.truth().on_ground,
+            "tilt_max_deg": math.degrees(tilt_max), "err_max_m": err_max, "on_ground": sim.plant.truth().on_ground,
             "fdi": fdi_figures(job, e, decisions), "decisions": decisions, "texts": texts,
             "completed": out.mission_current + 1 >= out.mission_total}
 
@@ -135,7 +137,9 @@ def _row(r: dict) -> str:
     fa = sum(f["false_alarms"] for f in r["fdi"].values())
     det = " ".join(f"m{m}:{f['delay_s']:.3f}s/b^{f['beta_hat_final']:.2f}" for m, f in r["fdi"].items()
                    if f["delay_s"] is not None)
-    return (f"{j.label:38s} ftc={'on ' if j.ftc else 'off'} {iae}  tilt {r['tilt_max_deg']:5.1f}  {state:9s} "
+    done = "done" if r["completed"] else "open"
+    return (f"{j.label:38s} ftc={'on ' if j.ftc else 'off'} {iae}  tilt {r['tilt_max_deg']:5.1f}  "
+            f"err {r['err_max_m']:6.2f} m  {done} {state:9s} "
             f"false {fa}  {det}")
 
 
@@ -154,6 +158,10 @@ def suites(seeds: int = 30):
         [Job("task1 wind 3 m/s turb 1", ftc=f, wind=tuple(WIND.items()), faults=TASK1) for f in (False, True)]
     s["survival"] = [Job(f"beta12={b} at {tf}", ftc=f, faults=((tf, 1, b), (tf, 2, b), (tf, 5, 0.5)))
                      for f in (False, True) for b in (0.9, 0.95, 0.97) for tf in (12.5, 15.0, 17.5, 22.5)]
+    # beta1 = beta2 = 0.97 on the EKF over noise seeds, 60 s runs (the mission ends ~41 s after its start there)
+    s["survival_097_ekf"] = [Job(f"beta12=0.97 at {tf} ekf seed {n}", ftc=f, estimator="ekf", noise=True, seed=n,
+                                 faults=((tf, 1, 0.97), (tf, 2, 0.97), (tf, 5, 0.5)), run_s=60.0)
+                             for f in (True, False) for n in range(1, seeds + 1) for tf in (12.5, 15.0, 17.5)]
     s["fdi"] = [Job(f"rotor {m} beta {b}", faults=((15.0, m, b),)) for m in (1, 2, 3, 4) for b in (0.3, 0.6, 0.9)] + \
         [Job(f"rotor {m} beta {b}", faults=((15.0, m, b),)) for m in (5, 6) for b in (0.2, 0.35, 0.5)] + \
         [Job(f"rotor {m} beta 1 (total)", faults=((15.0, m, 1.0),)) for m in (1, 5)]
