@@ -78,6 +78,15 @@ def test_single_partial_loss_converges(motor, beta):
     assert [m for _, m, _ in obs.decisions] == [motor]
 
 
+def test_a_thrust_shortfall_is_told_from_a_mass_change_by_the_yaw_torque_it_brings():
+    est = EffectivenessEstimator(NOMINAL, 0.004)
+    d_thrust = -2.4                                   # N: beta 0.2 on a coaxial rotor at hover
+    yaw6 = d_thrust * est._yaw[5] / est._kt[5]         # N m: the reaction torque rotor 6's loss brings
+    assert est._coaxial_signature(d_thrust, yaw6) and est._coaxial_signature(d_thrust, -yaw6)
+    assert est._coaxial_signature(d_thrust, 0.6 * yaw6)
+    assert not est._coaxial_signature(d_thrust, 0.0) and not est._coaxial_signature(d_thrust, 0.4 * yaw6)
+
+
 def test_task3_mass_change_is_no_rotor_fault():
     obs = _fly(plant_changes=((10.0, 1.2, 1.2), (20.0, 1.0, 1.0)), t_end=22.0)
     assert obs.decisions == []
