@@ -1,8 +1,5 @@
 """Active FTC through the vehicle (autopilot/vehicle.py + fault_manager.py), sim and vehicle in one
-process exchanging the HIL datagrams (as bench/task1_seeds.py): what a user sees over MAVLink."""
-import dataclasses
-
-import numpy as np
+process exchanging the HIL datagrams (mqharness/lockstep.py): what a user sees over MAVLink."""
 import pytest
 
 from autopilot.settings import load_gains, load_settings
@@ -10,22 +7,17 @@ from autopilot.topics import FlightMode
 from autopilot.vehicle import Vehicle
 from ground.missions_format import load_mission
 from ground.statustext import TextAssembler
+from mqharness.lockstep import LockstepPair
 from mqshared.airframe import load_airframe
-from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.mavlink_ids import mavlink
 from mqshared.resources import config_path
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
 from sim.config import load_sim_config
 from sim.faults import FaultEvent, FaultSchedule
-from sim.link.codec import Encoder, split_actuator_controls
+
+from mission_wire import wire_items
 
 START_S = 3.0
-
-
-def _wire(items):
-    f32 = np.float32
-    return tuple(dataclasses.replace(it, param1=float(f32(it.param1)), param2=float(f32(it.param2)),
-                                     param3=float(f32(it.param3)), param4=float(f32(it.param4)),
-                                     z=float(f32(it.z))) for it in items)
 
 
 def fly(faults, t_end_s, ftc=True):
@@ -34,23 +26,18 @@ def fly(faults, t_end_s, ftc=True):
     sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
                            schedule, 1, False)
     vehicle = Vehicle(load_settings("at2fbc", "truth", autostart_at_s=START_S, ftc=ftc))
-    assert vehicle.commander.set_mission(_wire(load_mission(config_path("missions", "task1_rectangle.yaml")))).ok
-    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
+    assert vehicle.commander.set_mission(wire_items(load_mission(config_path("missions", "task1_rectangle.yaml")))).ok
+    pair = LockstepPair(sim, vehicle)
     parser = mavlink.MAVLink(None)
     parser.robust_parsing = True
     sent, gains = [], []
     while sim.time_usec * 1e-6 <= t_end_s:
-        truth, reading, gps = sim.sense()
-        parts = [enc.hil_sensor(reading)] + ([enc.hil_gps(gps)] if gps is not None else [])
-        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        box = vehicle.on_hil_datagram(b"".join(parts), 0.0)
         t = sim.time_usec * 1e-6
+        box = pair.step(0.0)
         for frame in box.gcs:
             for msg in parser.parse_buffer(frame) or []:
                 sent.append((t, msg))
         gains.append((t, vehicle.controller.gains))
-        _, _, controls, mode = split_actuator_controls(box.hil[0])[0][0]
-        sim.advance(sim.command_from_controls(controls[:6], bool(mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
     return vehicle, sent, gains
 
 

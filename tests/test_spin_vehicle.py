@@ -2,8 +2,6 @@
 sensors, --ftc. Rotors 1 and 3 are lost in hover; the FDI decides, the fault manager enters SPIN,
 the vehicle spins and holds, HEARTBEAT says SPIN, and LAND (or RTL) then lands and disarms while
 spinning."""
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -11,25 +9,20 @@ from autopilot.settings import load_settings
 from autopilot.vehicle import Vehicle
 from ground.missions_format import load_mission
 from ground.statustext import TextAssembler
+from mqharness.lockstep import LockstepPair
 from mqshared.airframe import load_airframe
 from mqshared.flight_modes import MODES
-from mqshared.mavlink_ids import SIM_COMPONENT, SYSTEM_ID, mavlink
+from mqshared.mavlink_ids import mavlink
 from mqshared.resources import config_path
 from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
 from sim.config import load_sim_config
 from sim.faults import FaultEvent, FaultSchedule
-from sim.link.codec import Encoder, split_actuator_controls
+
+from mission_wire import wire_items
 
 START_S, LOSS_S, LAND_S = 3.0, 13.0, 21.0
 SPIN_MODE = next(m.custom_mode for m in MODES if m.name == "SPIN")
 MODE = {name: next(m.custom_mode for m in MODES if m.name == name) for name in ("LAND", "RTL")}
-
-
-def _wire(items):
-    f32 = np.float32
-    return tuple(dataclasses.replace(it, param1=float(f32(it.param1)), param2=float(f32(it.param2)),
-                                     param3=float(f32(it.param3)), param4=float(f32(it.param4)),
-                                     z=float(f32(it.z))) for it in items)
 
 
 def fly(command: str = "land"):
@@ -37,18 +30,15 @@ def fly(command: str = "land"):
     sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
                            schedule, 1, True)
     vehicle = Vehicle(load_settings("at2fbc", "ekf", autostart_at_s=START_S, ftc=True))
-    assert vehicle.commander.set_mission(_wire(load_mission(config_path("missions", "task4_hold.yaml")))).ok
-    enc = Encoder(mavlink.MAVLink(None, SYSTEM_ID, SIM_COMPONENT))
+    assert vehicle.commander.set_mission(wire_items(load_mission(config_path("missions", "task4_hold.yaml")))).ok
+    pair = LockstepPair(sim, vehicle)
     parser = mavlink.MAVLink(None)
     parser.robust_parsing = True
     assembler, texts, beats, rows = TextAssembler(), [], [], []
     landing = False
     while sim.time_usec * 1e-6 <= LAND_S + 35.0:
-        truth, reading, gps = sim.sense()
-        parts = [enc.hil_sensor(reading)] + ([enc.hil_gps(gps)] if gps is not None else [])
-        parts.append(enc.hil_state_quaternion(reading.time_usec, truth, *sim.sensors.truth_geodetic(truth)))
-        box = vehicle.on_hil_datagram(b"".join(parts), 0.0)
-        t = sim.time_usec * 1e-6
+        box = pair.step(0.0)
+        t, truth = sim.time_usec * 1e-6, sim.plant.truth()
         for frame in box.gcs:
             for msg in parser.parse_buffer(frame) or []:
                 if msg.get_type() == "STATUSTEXT":
@@ -61,8 +51,6 @@ def fly(command: str = "land"):
         if not landing and t >= LAND_S:
             landing = True
             assert getattr(vehicle.commander, command)().ok
-        _, _, controls, mode = split_actuator_controls(box.hil[0])[0][0]
-        sim.advance(sim.command_from_controls(controls[:6], bool(mode & mavlink.MAV_MODE_FLAG_SAFETY_ARMED)))
         if landing and not vehicle.commander.armed:
             break
     return vehicle, texts, beats, np.array(rows), sim
