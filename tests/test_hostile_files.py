@@ -29,7 +29,9 @@ from sim import cli as sim_cli
 
 CONFIGS = Path(__file__).resolve().parents[1] / "configs"
 MAX_LINE_CHARS = 200        # "one short line"
-MAX_SECONDS = 1.0
+# CPU seconds a refusal may cost: a blow-up (an alias bomb, a quadratic scan) costs minutes, and
+# 3 s leaves room for this VM's host, which ran up to ~4x slower on 2026-12-20 (one 1.0 s miss).
+MAX_SECONDS = 3.0
 MAX_RSS_MB = 100
 
 
