@@ -33,6 +33,7 @@ import math
 from autopilot.estimation.alignment import StaticAlignment
 from autopilot.estimation.attitude import TILT_GPS, TILT_GRAVITY, TILT_NONE, AttitudeFilter
 from autopilot.estimation.config import EstimatorConfig
+from autopilot.estimation.imu_clock import imu_step
 from autopilot.estimation.position import AxisFilter, pressure_altitude_m
 from autopilot.topics import GpsSample, GroundTruth, SensorSample, StateEstimate
 from mqshared.geo import GeoOrigin
@@ -117,17 +118,13 @@ class ComplementaryEstimator:
 
     def on_sensor(self, s: SensorSample) -> None:
         t = s.time_usec
-        last = self._t_usec
-        if last is not None and t < last:
+        went_back, dt = imu_step(self._t_usec, t, _MAX_DT_S)
+        if went_back:
             self.reset()
-            last = None
         self._t_usec = t
         self._est = None
-        if last is None or t == last:
+        if dt is None:
             return
-        dt = (t - last) * 1e-6
-        if dt > _MAX_DT_S:
-            dt = _MAX_DT_S
         if not self._att_init:
             self._accumulate_init(s, dt)
             return

@@ -44,6 +44,7 @@ import numpy as np
 
 from autopilot.estimation.alignment import StaticAlignment
 from autopilot.estimation.config import EstimatorConfig
+from autopilot.estimation.imu_clock import imu_step
 from autopilot.estimation.position import pressure_altitude_m
 from autopilot.topics import EstimatorHealth, GpsSample, GroundTruth, SensorSample, StateEstimate
 from mqshared.geo import GeoOrigin
@@ -169,15 +170,13 @@ class ErrorStateEkf:
 
     def on_sensor(self, s: SensorSample) -> None:
         t = s.time_usec
-        last = self._t_usec
-        if last is not None and t < last:
+        went_back, dt = imu_step(self._t_usec, t, _MAX_DT_S)
+        if went_back:
             self.reset()
-            last = None
         self._t_usec = t
         self._est = None
-        if last is None or t == last:
+        if dt is None:
             return
-        dt = min((t - last) * 1e-6, _MAX_DT_S)
         if not self._att_init:
             self._accumulate_init(s, dt)
             if s.baro_fresh and self._origin is None:     # the baro reference averages from t = 0
