@@ -117,19 +117,42 @@ def gps_raw_int(s: VehicleSnapshot):
         0, _clamp(g.eph_m * 1000.0, 0, 2**32 - 1), _clamp(g.epv_m * 1000.0, 0, 2**32 - 1), 0, 0, 0)
 
 
+# The estimator's health (autopilot/estimation: EstimatorHealth) as each message's flag bits:
+# (health field, the bits it sets when true).
+_ESTIMATOR_FLAGS = (
+    ("attitude_ok", mavlink.ESTIMATOR_ATTITUDE),
+    ("vel_horiz_ok", mavlink.ESTIMATOR_VELOCITY_HORIZ),
+    ("vel_vert_ok", mavlink.ESTIMATOR_VELOCITY_VERT),
+    ("pos_horiz_ok", mavlink.ESTIMATOR_POS_HORIZ_REL | mavlink.ESTIMATOR_POS_HORIZ_ABS
+     | mavlink.ESTIMATOR_PRED_POS_HORIZ_REL | mavlink.ESTIMATOR_PRED_POS_HORIZ_ABS),
+    ("pos_vert_ok", mavlink.ESTIMATOR_POS_VERT_ABS),
+    ("gps_glitch", mavlink.ESTIMATOR_GPS_GLITCH),
+)
+_EKF_STATUS_FLAGS = (
+    ("attitude_ok", apm.EKF_ATTITUDE),
+    ("vel_horiz_ok", apm.EKF_VELOCITY_HORIZ),
+    ("vel_vert_ok", apm.EKF_VELOCITY_VERT),
+    ("pos_horiz_ok", apm.EKF_POS_HORIZ_REL | apm.EKF_POS_HORIZ_ABS | apm.EKF_PRED_POS_HORIZ_REL
+     | apm.EKF_PRED_POS_HORIZ_ABS),
+    ("pos_vert_ok", apm.EKF_POS_VERT_ABS),
+    ("gps_glitch", apm.EKF_GPS_GLITCHING),
+)
+
+
+def _health_flags(h, table) -> int:
+    flags = 0
+    for field_name, bits in table:
+        if getattr(h, field_name):
+            flags |= bits
+    return flags
+
+
 def estimator_status(s: VehicleSnapshot):
     """Test ratios (> 1: the measurement was rejected) and 1-sigma accuracies of the EKF."""
     h = s.estimator_health
     if h is None:
         return None
-    flags = ((mavlink.ESTIMATOR_ATTITUDE if h.attitude_ok else 0)
-             | (mavlink.ESTIMATOR_VELOCITY_HORIZ if h.vel_horiz_ok else 0)
-             | (mavlink.ESTIMATOR_VELOCITY_VERT if h.vel_vert_ok else 0)
-             | (mavlink.ESTIMATOR_POS_HORIZ_REL | mavlink.ESTIMATOR_POS_HORIZ_ABS if h.pos_horiz_ok else 0)
-             | (mavlink.ESTIMATOR_POS_VERT_ABS if h.pos_vert_ok else 0)
-             | (mavlink.ESTIMATOR_PRED_POS_HORIZ_REL | mavlink.ESTIMATOR_PRED_POS_HORIZ_ABS
-                if h.pos_horiz_ok else 0)
-             | (mavlink.ESTIMATOR_GPS_GLITCH if h.gps_glitch else 0))
+    flags = _health_flags(h, _ESTIMATOR_FLAGS)
     # hagl and tas ratios: no range finder, no airspeed sensor (0 = nothing tested).
     return mavlink.MAVLink_estimator_status_message(
         h.time_usec, flags, h.vel_ratio, h.pos_horiz_ratio, h.pos_vert_ratio, h.mag_ratio, 0.0, 0.0,
@@ -141,13 +164,7 @@ def ekf_status_report(s: VehicleSnapshot):
     h = s.estimator_health
     if h is None:
         return None
-    flags = ((apm.EKF_ATTITUDE if h.attitude_ok else 0)
-             | (apm.EKF_VELOCITY_HORIZ if h.vel_horiz_ok else 0)
-             | (apm.EKF_VELOCITY_VERT if h.vel_vert_ok else 0)
-             | (apm.EKF_POS_HORIZ_REL | apm.EKF_POS_HORIZ_ABS | apm.EKF_PRED_POS_HORIZ_REL
-                | apm.EKF_PRED_POS_HORIZ_ABS if h.pos_horiz_ok else 0)
-             | (apm.EKF_POS_VERT_ABS if h.pos_vert_ok else 0)
-             | (apm.EKF_GPS_GLITCHING if h.gps_glitch else 0))
+    flags = _health_flags(h, _EKF_STATUS_FLAGS)
     return apm.MAVLink_ekf_status_report_message(
         flags, math.sqrt(h.vel_ratio), math.sqrt(h.pos_horiz_ratio), math.sqrt(h.pos_vert_ratio),
         math.sqrt(h.mag_ratio), 0.0, 0.0)
