@@ -13,6 +13,10 @@
    wall times, ``efficiency=`` wall(2) / wall(1) (goal <= 0.6 on 2 cores), the same results
    every way, and runs per core-minute (start-up included, from the 2-worker run: runs /
    (wall minutes x 2 cores); goal >= 20). ``--no-before`` skips the earlier code path.
+3. The same campaign over ``--transport udp`` at that transport's default worker count (one
+   pair per two cores: both its programs busy-poll), and ``campaign_rtf_ratio=``, the
+   campaign's sim seconds per wall second in-process (``--workers 2``) over UDP's: the real-time
+   factor of the whole campaign, start-up included, each transport as a user gets it.
 Each campaign is the whole command's wall time (a Python process that imports the ground,
 runs the campaign and writes its summary). The machine is shared: the load average is
 printed before and after. Figures are printed last, after/before.
@@ -43,9 +47,9 @@ import sys
 from pathlib import Path
 from ground.campaign import load_campaign
 from ground.campaign_run import CampaignOptions, run_campaign
-spec, out, workers, reuse = sys.argv[1:]
+spec, out, workers, reuse, transport = sys.argv[1:]
 result = run_campaign(load_campaign(spec), CampaignOptions(Path(out), workers=int(workers),
-                                                           reuse_harness=reuse == "1"))
+                                                           reuse_harness=reuse == "1", transport=transport))
 sys.exit(0 if result["done"] == result["total"] else 1)
 """
 
@@ -67,19 +71,22 @@ def fly(transport: str, out: Path) -> dict:
             "report": {k: v for k, v in report.items() if k not in TIMINGS}}
 
 
-def campaign(path: Path, out: Path, workers: int, reuse: bool) -> tuple[float, dict, float]:
-    """(wall s, {run_id: results}, CPU s of the command and every program it started)."""
+def campaign(path: Path, out: Path, workers: int, reuse: bool,
+             transport: str = "inprocess") -> tuple[float, dict, float, list[float]]:
+    """(wall s, {run_id: results}, CPU s of the command and every program it started, each run's rtf)."""
     cpu0, t0 = _children_cpu_s(), time.monotonic()
-    proc = subprocess.run([sys.executable, "-c", CAMPAIGN, str(path), str(out), str(workers), str(int(reuse))],
+    proc = subprocess.run([sys.executable, "-c", CAMPAIGN, str(path), str(out), str(workers), str(int(reuse)),
+                           transport],
                           capture_output=True, text=True, timeout=3600, cwd=ROOT)
     wall, cpu = time.monotonic() - t0, _children_cpu_s() - cpu0
     if proc.returncode != 0:
         raise SystemExit(f"campaign --workers {workers} failed: {proc.stderr.strip()[-500:]}")
-    records = {}
+    records, rtfs = {}, []
     for line in (out / "runs.jsonl").read_text().splitlines():
         rec = json.loads(line)
         records[rec["run_id"]] = (rec["passed"], rec["iae"], rec["max_abs_error"])
-    return wall, records, cpu
+        rtfs.append(rec["rtf"])
+    return wall, records, cpu, rtfs
 
 
 def main() -> int:
@@ -100,12 +107,14 @@ def main() -> int:
                     f"grid: {{seed: [{', '.join(str(s) for s in range(1, args.runs + 1))}]}}\n"
                     "scenario_expectations: false\n")
     ways = ("after",) if args.no_before else ("before", "after")
-    camp = {}                           # (way, workers) -> (wall s, records); interleaved
+    camp = {}                           # (way, workers) -> campaign(...); interleaved
     for workers in (1, 2):
         for way in ways:
             camp[way, workers] = campaign(spec, tmp / f"{way}{workers}", workers, way == "after")
+    udp_workers = max(1, (os.cpu_count() or 1) // 2)     # the UDP transport's default (one pair per 2 cores)
+    camp["udp", udp_workers] = campaign(spec, tmp / "udp_campaign", udp_workers, False, "udp")
     load1 = os.getloadavg()
-    same_runs = all(rec == camp["after", 1][1] for _, rec, _ in camp.values())
+    same_runs = all(c[1] == camp["after", 1][1] for c in camp.values())
 
     def med(values):
         values = sorted(values)
@@ -120,12 +129,19 @@ def main() -> int:
               + ", ".join(f"{f['cpu']:.2f}" for f in flights[t]) + " s")
     print(f"reports identical across transports and repeats (timings aside): {same_report}")
     for way in ways:
-        (w1, _, c1), (w2, _, c2) = camp[way, 1], camp[way, 2]
+        (w1, _, c1, _), (w2, _, c2, _) = camp[way, 1], camp[way, 2]
         print(f"campaign of {args.runs} Task 1 runs (33 s sim each), {way:6s}: --workers 1 {w1:.1f} s, "
               f"--workers 2 {w2:.1f} s wall; CPU {c1 / args.runs:.2f}, {c2 / args.runs:.2f} s per run "
               f"({60.0 * args.runs / c2:.1f} runs per CPU-minute with 2 workers: the rate the cores "
               "would give if they were ours alone)")
-    print(f"identical results run for run, every campaign: {same_runs}")
+    wu, _, cu, rtf_cu = camp["udp", udp_workers]
+    wi, _, _, rtf_ci = camp["after", 2]
+    print(f"the same campaign over UDP, --workers {udp_workers} (its default): {wu:.1f} s wall, CPU "
+          f"{cu / args.runs:.2f} s per run, each run's rtf median {med(rtf_cu):.1f} (in-process --workers 2: "
+          f"{med(rtf_ci):.1f})")
+    print(f"identical results run for run, every campaign (UDP included): {same_runs}")
+    print(f"campaign_rtf_ratio={wu / wi:.2f} (sim seconds per wall second of the whole campaign, start-up "
+          f"included, in-process --workers 2 / UDP --workers {udp_workers}, each transport's default)")
     print(f"inprocess_rtf_ratio={rtf_i / rtf_u:.2f} (udp {rtf_u:.1f}, inprocess {rtf_i:.1f}; goal >= 2)")
     print(f"busy_poll_cpu_ratio={med([f['cpu'] for f in flights['udp']]) / med([f['cpu'] for f in flights['inprocess']]):.2f} "
           "(UDP pair's CPU seconds / in-process, same flight)")
