@@ -4,7 +4,8 @@
    ``--transport udp`` and ``--transport inprocess``, interleaved ``--repeats`` times: the
    real-time factor of each (the sim's own, lockstep only), the whole command's wall time and
    the CPU seconds of its programs (getrusage of the children: the UDP pair busy-polls in both
-   programs, the in-process one computes in one), and whether the reports agree (timings aside).
+   programs, the in-process one computes in one), and whether the reports agree (timings aside);
+   and the issue's 30 s Task 1 scenario (33 s of sim time) in-process, the whole command (goal 4 s).
 2. A ``--runs``-run Task 1 campaign (AT2FBC over seeds 1..N, in-process, the issue's 33 s of
    sim time per run: bench/pair.py's 30 s window scenario) with ``--workers 1`` and then
    ``--workers 2``, each flown twice side by side: ``before``, a fresh ``python -m
@@ -59,9 +60,9 @@ def _children_cpu_s() -> float:
     return r.ru_utime + r.ru_stime
 
 
-def fly(transport: str, out: Path) -> dict:
+def fly(transport: str, out: Path, scenario: Path = SCENARIO) -> dict:
     cpu0, t0 = _children_cpu_s(), time.monotonic()
-    proc = subprocess.run([sys.executable, "-m", "ground.scenario_cli", "run", str(SCENARIO), "--out", str(out),
+    proc = subprocess.run([sys.executable, "-m", "ground.scenario_cli", "run", str(scenario), "--out", str(out),
                            "--transport", transport, "--no-figures"], capture_output=True, text=True, timeout=600)
     wall, cpu = time.monotonic() - t0, _children_cpu_s() - cpu0
     if proc.returncode not in (0, 1):
@@ -98,12 +99,14 @@ def main() -> int:
     load0 = os.getloadavg()
     tmp = Path(tempfile.mkdtemp(prefix="bench_campaign_"))
     flights = {"udp": [], "inprocess": []}
+    thirty_s, short = thirty_s_scenario(tmp), []
     for k in range(args.repeats):
         for transport in ("udp", "inprocess"):
             flights[transport].append(fly(transport, tmp / f"{transport}{k}"))
+        short.append(fly("inprocess", tmp / f"short{k}", thirty_s)["wall"])
     same_report = all(f["report"] == flights["udp"][0]["report"] for t in flights for f in flights[t])
     spec = tmp / "task1_seeds.yaml"
-    spec.write_text(f"name: bench_task1_seeds\nscenarios: [{thirty_s_scenario(tmp)}]\n"
+    spec.write_text(f"name: bench_task1_seeds\nscenarios: [{thirty_s}]\n"
                     f"grid: {{seed: [{', '.join(str(s) for s in range(1, args.runs + 1))}]}}\n"
                     "scenario_expectations: false\n")
     ways = ("after",) if args.no_before else ("before", "after")
@@ -128,6 +131,8 @@ def main() -> int:
               + ", ".join(f"{f['wall']:.2f}" for f in flights[t]) + " s; programs' cpu "
               + ", ".join(f"{f['cpu']:.2f}" for f in flights[t]) + " s")
     print(f"reports identical across transports and repeats (timings aside): {same_report}")
+    print("the 30 s Task 1 scenario (33 s sim), in-process, the whole command (start-up and report, no "
+          "figures): " + ", ".join(f"{w:.2f}" for w in short) + " s (goal 4 s)")
     for way in ways:
         (w1, _, c1, _), (w2, _, c2, _) = camp[way, 1], camp[way, 2]
         print(f"campaign of {args.runs} Task 1 runs (33 s sim each), {way:6s}: --workers 1 {w1:.1f} s, "
