@@ -48,6 +48,8 @@ MISSION = ROOT / "configs" / "missions" / "task1_rectangle.yaml"
 START_S = 3.0                       # the scenarios' start_at_s
 TASK3 = ((10.0, 1.2, 1.2), (20.0, 1.0, 1.0))
 WIND = {"SIM_WIND_SPD": 3.0, "SIM_WIND_DIR": 270.0, "SIM_WIND_TURB": 1.0, "SIM_DRAG_CDA": 0.05}
+WINDOWS_S = (0.0, 15.0, 17.5, 20.0, 22.5, 25.0, 27.5, 30.0)     # --windows: IAE per mission-time window
+WEAK_NM = 0.0197        # Task 1's weak roll/pitch torque: 0.05 l Kt W_max^2 (bench/ftc_authority_bound.py)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -67,8 +69,14 @@ class Job:
 def fly(job: Job) -> dict:
     schedule = FaultSchedule(tuple(FaultEvent(START_S + t, m, b) for t, m, b in job.faults),
                              tuple(PlantChange(START_S + t, a, b) for t, a, b in job.plant_changes))
-    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
+    airframe = load_airframe(DEFAULT_AIRFRAME)
+    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), airframe, "rigid",
                            schedule, job.seed, job.noise, wind=dict(job.wind))
+    # the rotors' angular momentum h_z = JH sum s_i W_i (true speeds) and its gyroscopic torque
+    # -omega x h = (-h_z q, h_z p, 0): --windows reports how far it exceeds the weak torque
+    spin_jh = [airframe.rotor_inertia_kg_m2 * s for s in airframe.rotors.spin_sign]
+    gyro_max, gyro_over_s = 0.0, 0.0          # after the first fault only
+    t_fault = START_S + min((f[0] for f in job.faults), default=math.inf)
     vehicle = Vehicle(load_settings("at2fbc", job.estimator, autostart_at_s=START_S, ftc=job.ftc))
     if not vehicle.commander.set_mission(load_mission(MISSION)).ok:
         raise SystemExit("the vehicle refused the Task 1 mission")
@@ -88,6 +96,11 @@ def fly(job: Job) -> dict:
             rows.append((t, *np.subtract(truth.p_W_m, ref.p_W_m), *truth.euler_rad[:2],
                          math.remainder(truth.euler_rad[2] - ref.yaw_rad, 2.0 * math.pi)))
             err_max = max(err_max, math.hypot(rows[-1][1], rows[-1][2]))
+            h_z = sum(a * w for a, w in zip(spin_jh, truth.rotor_speed_rad_s))
+            gyro = max(abs(h_z * truth.omega_B_rad_s[0]), abs(h_z * truth.omega_B_rad_s[1]))
+            if t >= t_fault:
+                gyro_max = max(gyro_max, gyro)
+                gyro_over_s += sim.period_usec * 1e-6 if gyro > WEAK_NM else 0.0
             if not truth.on_ground:
                 tilt_max = max(tilt_max, math.acos(max(-1.0, min(1.0, math.cos(truth.euler_rad[0])
                                                                    * math.cos(truth.euler_rad[1])))))
@@ -101,7 +114,11 @@ def fly(job: Job) -> dict:
     sel = a[:, 0] <= START_S + job.duration_s + 1e-9
     iae = {ax: float(np.trapezoid(np.abs(a[sel, i + 1]), a[sel, 0])) for i, ax in enumerate(AXES)}
     e = np.array(est_rows)
-    return {"job": job, "iae": iae, "crashed": sim.plant.crashed, "crash": sim.plant.crash_reason,
+    win = []
+    for lo, hi in zip(WINDOWS_S[:-1], WINDOWS_S[1:]):
+        w = (a[:, 0] >= START_S + lo - 1e-9) & (a[:, 0] <= START_S + hi + 1e-9)
+        win.append(tuple(float(np.trapezoid(np.abs(a[w, i]), a[w, 0])) for i in (1, 2)))
+    return {"job": job, "iae": iae, "windows": win, "gyro_max_nm": gyro_max, "gyro_over_weak_s": gyro_over_s, "crashed": sim.plant.crashed, "crash": sim.plant.crash_reason,
             "tilt_max_deg": math.degrees(tilt_max), "err_max_m": err_max, "on_ground": sim.plant.truth().on_ground,
             "fdi": fdi_figures(job, e, decisions), "decisions": decisions, "texts": texts,
             "completed": out.mission_current + 1 >= out.mission_total}
@@ -178,6 +195,8 @@ def main(argv=None) -> int:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--texts", action="store_true", help="print the FDI/FTC texts of each flight")
     ap.add_argument("--seeds", type=int, default=30, help="noise seeds of healthy_ekf and task1_ekf* (1..N)")
+    ap.add_argument("--windows", action="store_true",
+                    help="also print x and y IAE per mission-time window and the rotors' gyroscopic torque")
     args = ap.parse_args(argv)
     jobs = suites(args.seeds)[args.suite]
     with ProcessPoolExecutor(max(1, args.jobs)) as pool:
@@ -185,6 +204,12 @@ def main(argv=None) -> int:
     print(f"suite {args.suite}: Task 1 path, IAE over 30 s from the mission start: " + " ".join(AXES))
     for r in results:
         print(_row(r))
+        if args.windows:
+            print("      x/y IAE per window: " + "  ".join(
+                f"{lo:g}-{hi:g} s {x:.2f}/{y:.2f}" for (lo, hi), (x, y) in
+                zip(zip(WINDOWS_S[:-1], WINDOWS_S[1:]), r["windows"])))
+            print(f"      after the fault, gyroscopic roll/pitch torque |h_z p|, |h_z q|: max {r['gyro_max_nm']:.3f} N m, "
+                  f"above the weak {WEAK_NM} N m for {r['gyro_over_weak_s']:.2f} s")
         if args.texts:
             for line in r["texts"]:
                 print("      " + line)
