@@ -103,7 +103,8 @@ class FaultManager:
                  estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
                  min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
                  guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04,
-                 infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3):
+                 infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3,
+                 recover_hold_s: float = 2.0, recover_sigma: float = 0.05):
         self.airframe = airframe
         self.active = active
         self._relaxed_hover = relaxed_hover
@@ -117,6 +118,8 @@ class FaultManager:
         self._guard_accel = guard_accel_m_s2
         self._severe_k = severe_k
         self._confirm_us = round(infeasible_confirm_s * 1e6)
+        self._recover_hold_us = round(recover_hold_s * 1e6)
+        self._recover_sigma = recover_sigma
         self.reset()
 
     def reset(self) -> None:
@@ -132,6 +135,8 @@ class FaultManager:
         self._infeasible_since = None       # time_usec the current infeasible verdict began
         self._spin_k = None
         self._lost_since = None             # (time_usec, the LOST peripheral rotors) of the spin rule
+        self._recover = None                # (time_usec, the LOST peripheral rotors) of the recovered rule
+        self._recovered = False
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -165,10 +170,12 @@ class FaultManager:
                 eff = tuple(0.0 if i in self._off else e for i, e in enumerate(eff))
         if self.state is FtcState.NOMINAL:
             self._severe = False
+            self._recover, self._recovered = None, False
         elif any(h is RotorHealth.LOST and k < self._severe_k for h, k in zip(health[:4], est.k[:4])):
             self._severe = True
         gain_set = ("healthy" if not self.active or self.state is FtcState.NOMINAL
-                    else "severe" if self._severe else "fault")
+                    else "severe" if self._severe
+                    else "recovered" if self._recovered_rule(time_usec, est, health, texts) else "fault")
         spin_k = self._spin_k if self.active else None
         self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active,
                                   spin_k)
@@ -199,6 +206,28 @@ class FaultManager:
             self.state = FtcState.NOMINAL
             texts.append((Severity.NOTICE, "FTC: no rotor fault confirmed: nominal gains"
                           if self.active else "FTC: no rotor fault confirmed"))
+
+    def _recovered_rule(self, time_usec: int, est, health, texts) -> bool:
+        """FAULT with the same LOST peripheral rotors for ``recover_hold_s``, each k_hat's sigma
+        below ``recover_sigma``: the ``recovered`` gains (<controller>_recovered.yaml), made for the
+        authority a lost peripheral rotor leaves (a lower rate bound that its ~0.02 N m can brake).
+        Why the hold and not the estimate alone (Task 1's estimate settles in 0.2-0.5 s): the
+        vehicle's own transient after the fault needs the fault-tolerant bounds (measured, module
+        docstring)."""
+        if self.state is not FtcState.FAULT:
+            self._recover, self._recovered = None, False
+            return False
+        lost = tuple(i for i, h in enumerate(health[:4]) if h is RotorHealth.LOST)
+        if not lost:
+            self._recover, self._recovered = None, False
+            return False
+        if self._recover is None or self._recover[1] != lost:
+            self._recover, self._recovered = (time_usec, lost), False
+        if not self._recovered and time_usec - self._recover[0] >= self._recover_hold_us \
+                and all(est.sigma[i] < self._recover_sigma for i in lost):
+            self._recovered = True
+            texts.append((Severity.NOTICE, "FTC: rotor estimate settled: recovered gains"))
+        return self._recovered
 
     def _spin_rule(self, time_usec: int, health, texts) -> None:
         """The relaxed hover for a LOST peripheral rotor (k_hat below k_lost, 25 %): once the same

@@ -69,6 +69,7 @@ class VehicleSettings:
     ftc: bool = False               # active fault tolerance (autopilot/fault_manager.py); off: monitor only
     healthy_gains: object = None    # the gains flown while every rotor is healthy (ftc); None = ``gains``
     severe_gains: object = None     # the gains flown after a severe peripheral loss (ftc); None = ``gains``
+    recovered_gains: object = None  # the gains flown once a peripheral loss has settled (ftc); None = ``gains``
     spin_gains: object = None       # the relaxed-hover controller's (ftc; configs/controllers/spin.yaml)
 
 
@@ -94,6 +95,7 @@ def load_settings(controller: str = "at2fbc", estimator: str = "ekf", *, airfram
         rate_hz=rate_hz, autostart_at_s=autostart_at_s, ftc=ftc,
         healthy_gains=_healthy_gains(controller, healthy_gains) if ftc else None,
         severe_gains=_bundled_gains(controller, "severe") if ftc else None,
+        recovered_gains=_bundled_gains(controller, "recovered") if ftc else None,
         spin_gains=load_file(config_path("controllers", "spin.yaml"), SpinGains) if ftc else None)
 
 

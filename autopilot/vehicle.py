@@ -93,7 +93,8 @@ class Vehicle:
         self.fault_manager = FaultManager(s.airframe, 1.0 / s.rate_hz, active=s.ftc)
         if s.ftc and s.healthy_gains is not None:
             self.controller.set_gains(s.healthy_gains)
-        gain_sets = {"fault": s.gains, "healthy": s.healthy_gains or s.gains, "severe": s.severe_gains or s.gains}
+        gain_sets = {"fault": s.gains, "healthy": s.healthy_gains or s.gains, "severe": s.severe_gains or s.gains,
+                     "recovered": s.recovered_gains or s.gains}
         self.pipeline = ControlPipeline(
             self.estimator, self.commander, self.fault_manager, self.controller, self.allocator,
             s.airframe.rotors.speed_max_rad_s, gain_sets, s.ftc,

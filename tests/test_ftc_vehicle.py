@@ -104,3 +104,22 @@ def test_without_ftc_the_vehicle_only_reports():
     assert vehicle.commander.mode is FlightMode.MISSION
     tolerant = load_gains("at2fbc")
     assert all(g == tolerant for _, g in gains)
+
+
+def test_a_settled_peripheral_loss_flies_the_recovered_gains():
+    """Task 1's faults: fault-tolerant gains from the fault, the recovered ones (a lower rate bound
+    for the ~0.02 N m left) once rotors 1 and 2 have been LOST for 2 s, with a NOTICE saying so."""
+    fault_s = 15.0
+    vehicle, sent, gains = fly(((fault_s, 1, 0.95), (fault_s, 2, 0.95), (fault_s, 5, 0.5)), START_S + fault_s + 2.6)
+    tolerant = load_gains("at2fbc")
+    recovered = load_gains("at2fbc", config_path("controllers", "at2fbc_recovered.yaml"))
+    assert recovered.rate_max < tolerant.rate_max
+    fault_t = START_S + fault_s
+    texts = _texts(sent)
+    lost = [t for t, _, text in texts if text.startswith(("Motor 1 lost", "Motor 2 lost"))]
+    settled = [(t, sev) for t, sev, text in texts if text == "FTC: rotor estimate settled: recovered gains"]
+    assert len(lost) == 2 and len(settled) == 1 and settled[0][1] == mavlink.MAV_SEVERITY_NOTICE
+    assert 2.0 <= settled[0][0] - max(lost) < 2.05
+    assert all(g == tolerant for t, g in gains if fault_t + 0.04 < t < max(lost) + 1.99)
+    assert all(g == recovered for t, g in gains if settled[0][0] + 0.01 < t)
+    assert not vehicle.pipeline.spinning and vehicle.commander.mode is not FlightMode.LAND
