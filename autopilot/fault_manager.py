@@ -10,6 +10,11 @@ with the raw IMU, turns its decisions into operator texts, and decides
   k_hat is below ``severe_k``, latched until every rotor is healthy again: the
   fault-tolerant bounds brake with Task 1's 0.02 N m (beta 0.95), not with the
   0.012 N m of beta 0.97 (measured, configs/campaigns/task1_ftc_survival.yaml);
+  ``recovered`` (<controller>_recovered.yaml: rate bound 0.12 rad/s, c3 10) once the same
+  LOST peripheral rotors have held ``recover_hold_s`` with sigma below ``recover_sigma`` and k_hat
+  below ``recover_k``
+  (_recovered_rule; Task 1 on the EKF, seeds 1-30: median x IAE 8.26 -> 7.39, y 4.33 -> 4.43;
+  bench/ftc_authority_bound.py: the weak torque alone would allow x 1.1, y 0.8 after 15 s);
 - the allocation's effectiveness: k_hat of every DEGRADED rotor, 1 else. A LOST
   rotor is left at 1: dividing its W^2 by k < 0.25 commands it at W_max, and the
   allocator's momentum null (autopilot/allocation) then no longer holds - measured
@@ -104,7 +109,7 @@ class FaultManager:
                  min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
                  guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04,
                  infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3,
-                 recover_hold_s: float = 2.0, recover_sigma: float = 0.05):
+                 recover_hold_s: float = 2.0, recover_sigma: float = 0.05, recover_k: float = 0.075):
         self.airframe = airframe
         self.active = active
         self._relaxed_hover = relaxed_hover
@@ -120,6 +125,7 @@ class FaultManager:
         self._confirm_us = round(infeasible_confirm_s * 1e6)
         self._recover_hold_us = round(recover_hold_s * 1e6)
         self._recover_sigma = recover_sigma
+        self._recover_k = recover_k
         self.reset()
 
     def reset(self) -> None:
@@ -209,8 +215,11 @@ class FaultManager:
 
     def _recovered_rule(self, time_usec: int, est, health, texts) -> bool:
         """FAULT with the same LOST peripheral rotors for ``recover_hold_s``, each k_hat's sigma
-        below ``recover_sigma``: the ``recovered`` gains (<controller>_recovered.yaml), made for the
-        authority a lost peripheral rotor leaves (a lower rate bound that its ~0.02 N m can brake).
+        below ``recover_sigma`` and each k_hat below ``recover_k``: the ``recovered`` gains
+        (<controller>_recovered.yaml), made for the authority such a loss leaves (a lower rate bound
+        that its ~0.02 N m at k 0.05 can brake; at k 0.1 the weak side brakes twice as hard and the
+        fault-tolerant bounds fly better: beta 0.9 at 12.5-17.5 s, truth, x IAE 2.4-3.2 on them
+        against 2.8-4.1 on the recovered ones).
         Why the hold and not the estimate alone (Task 1's estimate settles in 0.2-0.5 s): the
         vehicle's own transient after the fault needs the fault-tolerant bounds (measured, module
         docstring)."""
@@ -224,7 +233,7 @@ class FaultManager:
         if self._recover is None or self._recover[1] != lost:
             self._recover, self._recovered = (time_usec, lost), False
         if not self._recovered and time_usec - self._recover[0] >= self._recover_hold_us \
-                and all(est.sigma[i] < self._recover_sigma for i in lost):
+                and all(est.sigma[i] < self._recover_sigma and est.k[i] < self._recover_k for i in lost):
             self._recovered = True
             texts.append((Severity.NOTICE, "FTC: rotor estimate settled: recovered gains"))
         return self._recovered
