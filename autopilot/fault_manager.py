@@ -109,7 +109,8 @@ class FaultManager:
                  min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
                  guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04,
                  infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3,
-                 recover_hold_s: float = 2.0, recover_sigma: float = 0.05, recover_k: float = 0.075):
+                 recover_hold_s: float = 2.0, recover_sigma: float = 0.05, recover_k: float = 0.075,
+                 free_rate_rad_s: float = 0.17):
         self.airframe = airframe
         self.active = active
         self._relaxed_hover = relaxed_hover
@@ -126,6 +127,7 @@ class FaultManager:
         self._recover_hold_us = round(recover_hold_s * 1e6)
         self._recover_sigma = recover_sigma
         self._recover_k = recover_k
+        self._free_rate = free_rate_rad_s
         self.reset()
 
     def reset(self) -> None:
@@ -202,6 +204,22 @@ class FaultManager:
         if self.status is not None and self.status.gain_set != "healthy":
             return self.status.gain_set
         return "fault" if time_usec < self._guard_until else "healthy"
+
+    def rate_bounds(self, brake_rad_s: float):
+        """The controller's implicit rate bounds (theta_lo, theta_hi, phi_lo, phi_hi), rad/s, while the
+        recovered gains fly: ``brake_rad_s`` (their rate_max) on each side that only a lost rotor's weak
+        torque can brake, ``free_rate_rad_s`` (at2fbc.yaml's 0.17) on the sides the strong torque
+        brakes; None (symmetric) otherwise. Rotor 1 (left arm) gives right roll, so with it lost a
+        LEFT roll rate is braked by it alone: phi_lo = -brake; rotor 3: phi_hi; rotor 2 (back arm)
+        gives nose-up pitch: theta_hi; rotor 4: theta_lo. Why (bench/ftc_campaign.py task1 --windows):
+        the strong side starts a rotation in 20 ms that the weak one takes ~0.3 s to stop."""
+        st = self.status
+        if st is None or st.gain_set != "recovered":
+            return None
+        lost = [h is RotorHealth.LOST for h in st.health[:4]]
+        free, brake = self._free_rate, brake_rad_s
+        return (-brake if lost[3] else -free, brake if lost[1] else free,
+                -brake if lost[0] else -free, brake if lost[2] else free)
 
     def _suspicion(self, est, time_usec: int, texts) -> None:
         if self.state is FtcState.NOMINAL and est.surprise > self._suspect_sigma:

@@ -57,6 +57,7 @@ class ControlPipeline:
         self._gain_sets, self._gain_set, self._ftc = gain_sets, "healthy", ftc
         # Saturation feedback (PX4 setSaturationStatus) with --ftc, to the controllers that adapt.
         self._set_saturation = getattr(controller, "set_saturation", None) if ftc else None
+        self._set_rate_bounds = getattr(controller, "set_rate_bounds", None) if ftc else None
         self._flying, self._wrench = False, None
         self._spin_setup = spin         # (nominal airframe, SpinGains) or None: no relaxed hover
         self._spin = None               # (SpinController, SpinAllocator) once SPIN
@@ -83,6 +84,8 @@ class ControlPipeline:
         out = self.commander.update(t_s, estimate, thrust, now_wall_s)
         if self._ftc:           # the fault manager's gain set, with its manoeuvre guard
             self._use_gains(self.fault_manager.gains_for(time_usec, out.reference.v_W_m_s))
+            if self._set_rate_bounds is not None:     # direction-dependent while recovered
+                self._set_rate_bounds(self.fault_manager.rate_bounds(self.controller.gains.rate_max))
         flying, alloc = out.armed and not out.idle, None
         if flying:
             controller, allocator = self._spin or (self.controller, self.allocator)

@@ -184,6 +184,7 @@ class AT2FBC:
         self._drag = tuple(k / m for k in n.linear_drag_n_s_m)
         kp, kq, kr = n.angular_drag_n_m_s_rad
         self._rot = ((iy - iz) / ix, (iz - ix) / iy, (ix - iy) / iz, kp / ix, kq / iy, kr / iz)
+        self.set_rate_bounds(None)
         self._decay_theta = g.gamma_theta * g.sigma_theta
         self._gamma_theta = g.gamma_theta
         self._switching = g.leakage == 1
@@ -198,6 +199,12 @@ class AT2FBC:
                    g.k1_z, g.k1_phi, g.k1_theta, g.k1_psi, g.model_terms == 1, g.fuzzy_inputs == 0,
                    g.u1_min_g * self._mg, g.u1_max_g * self._mg)
 
+    def set_rate_bounds(self, bounds) -> None:
+        """(theta_lo, theta_hi, phi_lo, phi_hi) rad/s for the implicit rate setpoints (active FTC: the
+        fault manager's direction-dependent bounds), or None: +-rate_max."""
+        r = self.gains.rate_max
+        self._rate_bounds = (-r, r, -r, r) if bounds is None else tuple(bounds)
+
     def reset(self) -> None:
         self._pending = None
         self._theta[:] = 0.0
@@ -211,7 +218,7 @@ class AT2FBC:
         # numpy call or attribute lookup saved is ~0.1-0.5 us (bench/autopilot_step.py).
         if self._pending is not None:
             self.adapt()
-        (cz, cpsi, c1t, c2t, c3t, c1p, c2p, c3p, lim_t, lim_p, rmax, eps, k1z, k1p, k1t, k1s,
+        (cz, cpsi, c1t, c2t, c3t, c1p, c2p, c3p, lim_t, lim_p, _, eps, k1z, k1p, k1t, k1s,
          explicit, state_inputs, u1_lo, u1_hi) = self._k
         m, grav = self._m, self._g
         ix, iy, iz = self._inertia
@@ -239,17 +246,18 @@ class AT2FBC:
         if not free_t:
             pt = lim_t if pt > 0.0 else -lim_t
         rt = -(pt + c3t * theta)
-        rate_t = -rmax < rt < rmax
+        lo_t, hi_t, lo_p, hi_p = self._rate_bounds
+        rate_t = lo_t < rt < hi_t
         if not rate_t:
-            rt = rmax if rt > 0.0 else -rmax
+            rt = hi_t if rt > 0.0 else lo_t
         pp = c1p * vr + c2p * er
         free_p = -lim_p < pp < lim_p
         if not free_p:
             pp = lim_p if pp > 0.0 else -lim_p
         rp = -(pp + c3p * phi)
-        rate_p = -rmax < rp < rmax
+        rate_p = lo_p < rp < hi_p
         if not rate_p:
-            rp = rmax if rp > 0.0 else -rmax
+            rp = hi_p if rp > 0.0 else lo_p
         s_theta = dtheta - rt
         s_phi = dphi - rp
 
