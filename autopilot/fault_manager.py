@@ -110,7 +110,7 @@ class FaultManager:
                  guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04,
                  infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3,
                  recover_hold_s: float = 2.0, recover_sigma: float = 0.05, recover_k: float = 0.075,
-                 free_rate_rad_s: float = 0.17):
+                 free_rate_rad_s: float = 0.17, spin_k_max: float = 0.075):
         self.airframe = airframe
         self.active = active
         self._relaxed_hover = relaxed_hover
@@ -128,6 +128,7 @@ class FaultManager:
         self._recover_sigma = recover_sigma
         self._recover_k = recover_k
         self._free_rate = free_rate_rad_s
+        self._spin_k_max = spin_k_max
         self.reset()
 
     def reset(self) -> None:
@@ -169,7 +170,7 @@ class FaultManager:
         if self._infeasible_since is not None and est.updated and not latched:
             land = self._confirm_infeasible(est, health, texts)
         self._suspicion(est, time_usec, texts)
-        self._spin_rule(time_usec, health, texts)
+        self._spin_rule(time_usec, est, health, texts)
         if self.state is FtcState.NOMINAL or not self.active:
             eff = HEALTHY_K
         else:
@@ -256,14 +257,17 @@ class FaultManager:
             texts.append((Severity.NOTICE, "FTC: rotor estimate settled: recovered gains"))
         return self._recovered
 
-    def _spin_rule(self, time_usec: int, health, texts) -> None:
+    def _spin_rule(self, time_usec: int, est, health, texts) -> None:
         """The relaxed hover for a LOST peripheral rotor (k_hat below k_lost, 25 %): once the same
         LOST set has held ``spin_confirm_s``, spin if it leaves exactly one pair (each lost rotor's
         partner off). The wait lets a second rotor's decision arrive (Task 1's rotors 1 and 2 are
         decided within ~0.1 s of each other: no pair is left, the yaw-holding fault gains fly on).
         Why not trust the yaw-holding verdict alone: a lost rotor's k_hat is ~0.05 (the estimator's
         accuracy), which "offers" 0.02 N m the verdict passes and no controller can use; and with
-        rotors 1 and 3 lost together the roll signature cancels, so rotor 1 is seen only ~15 s later."""
+        rotors 1 and 3 lost together the roll signature cancels, so rotor 1 is seen only ~15 s later.
+        Only while every LOST rotor's k_hat is below ``spin_k_max`` (0.075): a LOST rotor at k_hat 0.1 keeps
+        0.04 N m, which the fault-tolerant gains fly, and Task 1's faults at beta 0.9 decide rotor 2 up
+        to 0.42 s after rotor 1 (survival grid, 22.5 s: it spun on rotor 1 alone before this rule)."""
         if not (self._relaxed_hover and self.active) or self.state in (FtcState.LANDING, FtcState.SPIN):
             return
         lost = tuple(i for i, h in enumerate(health[:4]) if h is RotorHealth.LOST)
@@ -275,6 +279,8 @@ class FaultManager:
             return
         if time_usec - self._lost_since[0] < self._spin_confirm_us:
             return
+        if any(est.k[i] >= self._spin_k_max for i in lost):
+            return          # not judged yet: k_hat 0.1 (beta 0.9) leaves 0.04 N m, a yaw-holding hover
         k = relaxed_pattern(self.airframe, [i for i, h in enumerate(health) if h is RotorHealth.LOST])
         self._lost_since = (time_usec + 10**12, lost)       # judged once per LOST set
         if k is not None:
