@@ -14,7 +14,10 @@ with the raw IMU, turns its decisions into operator texts, and decides
   LOST peripheral rotors have held ``recover_hold_s`` with sigma below ``recover_sigma`` and k_hat
   below ``recover_k``
   (_recovered_rule; Task 1 on the EKF, seeds 1-30: median x IAE 8.26 -> 7.39, y 4.33 -> 4.43;
-  bench/ftc_authority_bound.py: the weak torque alone would allow x 1.1, y 0.8 after 15 s);
+  bench/ftc_authority_bound.py: the weak torque alone would allow x 1.1, y 0.8 after 15 s), with
+  direction-dependent rate bounds (rate_bounds -> AT2FBC.set_rate_bounds: the side only a lost
+  rotor's weak torque brakes at their rate_max, the other at ``free_rate_rad_s``; seeds 1-30: median
+  x 6.62, y 4.07);
 - the allocation's effectiveness: k_hat of every DEGRADED rotor, 1 else. A LOST
   rotor is left at 1: dividing its W^2 by k < 0.25 commands it at W_max, and the
   allocator's momentum null (autopilot/allocation) then no longer holds - measured
@@ -32,7 +35,7 @@ with the raw IMU, turns its decisions into operator texts, and decides
   and its partner off leave exactly one peripheral pair and the coaxial pair
   (mqshared/relaxed_hover.py relaxed_pattern) - and either the confirmed verdict is
   infeasible (instead of LANDING) or a peripheral rotor has been LOST for ``spin_confirm_s``
-  with no second decision that leaves no pair (_spin_rule says why).
+  with k_hat below ``spin_k_max`` and no second decision that leaves no pair (_spin_rule says why).
 States: NOMINAL -> SUSPECT (the estimator's innovation jumped beyond
 ``suspect_sigma``: the fault-tolerant gains at once, a window after the fault,
 before any decision; back to NOMINAL after ``suspect_hold_s`` without one) ->
