@@ -8,13 +8,13 @@ history per axis by linear programming (scipy HiGHS): small-angle translation
 x'' = -g theta, y'' = +g phi (NED), I theta'' = tau with tau in [-weak, strong] (pitch) and
 [-strong, weak] (roll), the true airframe (configs/airframes/), the Task 1 reference of the
 15-20 s and 20-25 s legs (4 -> 0 m north at 0.8 m/s, then 3 -> 0 m east at 0.6 m/s), starting
-on the reference at rest at 15 s; it minimises the IAE over 15-30 s, optionally with a tilt
-bound. It ignores the motor lag, the gyroscopic torque of the rotors' momentum and the
+on the reference at 15 s; it minimises the IAE over 15-30 s, optionally with a tilt bound. It ignores the motor lag, the gyroscopic torque of the rotors' momentum and the
 cross-coupling of the axes, so it is a LOWER bound: no controller can do better on this plant.
 
     python bench/ftc_authority_bound.py [--dt 0.02] [--k-lost 0.05]
-Prints per axis and tilt bound the minimum IAE 15-30 s and 15-20 / 20-25 / 25-30 s windows;
-LAST line: ``ftc_bound_x_iae=<x> ftc_bound_y_iae=<y>`` (no tilt bound).
+Prints per axis, plan ("anticipating": one history for 15-30 s; "per corner": each corner from steady
+flight on the reference, no anticipation) and tilt bound the minimum IAE 15-30 s and per window;
+LAST line: ``ftc_bound_x_iae=<x> ftc_bound_y_iae=<y>`` (per corner, no tilt bound).
 """
 from __future__ import annotations
 
