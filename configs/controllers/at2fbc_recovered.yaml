@@ -6,6 +6,9 @@
 # pitch direction against 0.39 N m in the other, so a rotation the strong side starts can only
 # be braked by the weak one. rate_max 0.12 rad/s (at2fbc.yaml: 0.17) is braked by 0.0197 N m
 # within 0.012 rad (0.025 at 0.17), and c3 10 (7.5) settles the attitude faster on the bound.
+# The vehicle applies rate_max only on the side that the lost rotor's weak torque must brake and
+# 0.17 on the other (FaultManager.rate_bounds -> AT2FBC.set_rate_bounds): Task 1 on truth x IAE
+# 6.03 with that, 6.93 with 0.12 both ways, 7.86 on at2fbc.yaml alone.
 # Measured (bench/ftc_campaign.py --windows, Task 1 on truth): almost all of the post-fault x
 # error is the 20 s corner (x IAE 5.3 of 7.2 after 15 s), where the weak torque and the gyroscopic
 # torque of the rotors' momentum (up to 0.08 N m) set the pace. Faster gains there drift (c1, c2
