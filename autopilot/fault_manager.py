@@ -10,6 +10,14 @@ with the raw IMU, turns its decisions into operator texts, and decides
   k_hat is below ``severe_k``, latched until every rotor is healthy again: the
   fault-tolerant bounds brake with Task 1's 0.02 N m (beta 0.95), not with the
   0.012 N m of beta 0.97 (measured, configs/campaigns/task1_ftc_survival.yaml);
+  ``recovered`` (<controller>_recovered.yaml: rate bound 0.12 rad/s, c3 10) once the same
+  LOST peripheral rotors have held ``recover_hold_s`` with sigma below ``recover_sigma`` and k_hat
+  below ``recover_k``
+  (_recovered_rule; Task 1 on the EKF, seeds 1-30: median x IAE 8.26 -> 7.39, y 4.33 -> 4.43;
+  bench/ftc_authority_bound.py: the weak torque alone would allow x 1.1, y 0.8 after 15 s), with
+  direction-dependent rate bounds (rate_bounds -> AT2FBC.set_rate_bounds: the side only a lost
+  rotor's weak torque brakes at their rate_max, the other at ``free_rate_rad_s``; seeds 1-30: median
+  x 6.62, y 4.07);
 - the allocation's effectiveness: k_hat of every DEGRADED rotor, 1 else. A LOST
   rotor is left at 1: dividing its W^2 by k < 0.25 commands it at W_max, and the
   allocator's momentum null (autopilot/allocation) then no longer holds - measured
@@ -27,7 +35,7 @@ with the raw IMU, turns its decisions into operator texts, and decides
   and its partner off leave exactly one peripheral pair and the coaxial pair
   (mqshared/relaxed_hover.py relaxed_pattern) - and either the confirmed verdict is
   infeasible (instead of LANDING) or a peripheral rotor has been LOST for ``spin_confirm_s``
-  with no second decision that leaves no pair (_spin_rule says why).
+  with k_hat below ``spin_k_max`` and no second decision that leaves no pair (_spin_rule says why).
 States: NOMINAL -> SUSPECT (the estimator's innovation jumped beyond
 ``suspect_sigma``: the fault-tolerant gains at once, a window after the fault,
 before any decision; back to NOMINAL after ``suspect_hold_s`` without one) ->
@@ -103,7 +111,9 @@ class FaultManager:
                  estimator: EffectivenessConfig | None = None, decisions: DecisionConfig | None = None,
                  min_torque_nm: float = 0.01, suspect_sigma: float = 6.0, suspect_hold_s: float = 1.0,
                  guard_s: float = 0.15, guard_accel_m_s2: float = 5.0, severe_k: float = 0.04,
-                 infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3):
+                 infeasible_confirm_s: float = 0.25, relaxed_hover: bool = True, spin_confirm_s: float = 0.3,
+                 recover_hold_s: float = 2.0, recover_sigma: float = 0.05, recover_k: float = 0.075,
+                 free_rate_rad_s: float = 0.17, spin_k_max: float = 0.075):
         self.airframe = airframe
         self.active = active
         self._relaxed_hover = relaxed_hover
@@ -117,6 +127,11 @@ class FaultManager:
         self._guard_accel = guard_accel_m_s2
         self._severe_k = severe_k
         self._confirm_us = round(infeasible_confirm_s * 1e6)
+        self._recover_hold_us = round(recover_hold_s * 1e6)
+        self._recover_sigma = recover_sigma
+        self._recover_k = recover_k
+        self._free_rate = free_rate_rad_s
+        self._spin_k_max = spin_k_max
         self.reset()
 
     def reset(self) -> None:
@@ -132,6 +147,8 @@ class FaultManager:
         self._infeasible_since = None       # time_usec the current infeasible verdict began
         self._spin_k = None
         self._lost_since = None             # (time_usec, the LOST peripheral rotors) of the spin rule
+        self._recover = None                # (time_usec, the LOST peripheral rotors) of the recovered rule
+        self._recovered = False
 
     def command(self, w_cmd_rad_s) -> None:
         """The rotor speed commands (rad/s) sent for the period starting now."""
@@ -156,7 +173,7 @@ class FaultManager:
         if self._infeasible_since is not None and est.updated and not latched:
             land = self._confirm_infeasible(est, health, texts)
         self._suspicion(est, time_usec, texts)
-        self._spin_rule(time_usec, health, texts)
+        self._spin_rule(time_usec, est, health, texts)
         if self.state is FtcState.NOMINAL or not self.active:
             eff = HEALTHY_K
         else:
@@ -165,10 +182,12 @@ class FaultManager:
                 eff = tuple(0.0 if i in self._off else e for i, e in enumerate(eff))
         if self.state is FtcState.NOMINAL:
             self._severe = False
+            self._recover, self._recovered = None, False
         elif any(h is RotorHealth.LOST and k < self._severe_k for h, k in zip(health[:4], est.k[:4])):
             self._severe = True
         gain_set = ("healthy" if not self.active or self.state is FtcState.NOMINAL
-                    else "severe" if self._severe else "fault")
+                    else "severe" if self._severe
+                    else "recovered" if self._recovered_rule(time_usec, est, health, texts) else "fault")
         spin_k = self._spin_k if self.active else None
         self.status = FaultStatus(est, health, self.state, gain_set, eff, tuple(texts), land and self.active,
                                   spin_k)
@@ -190,6 +209,22 @@ class FaultManager:
             return self.status.gain_set
         return "fault" if time_usec < self._guard_until else "healthy"
 
+    def rate_bounds(self, brake_rad_s: float):
+        """The controller's implicit rate bounds (theta_lo, theta_hi, phi_lo, phi_hi), rad/s, while the
+        recovered gains fly: ``brake_rad_s`` (their rate_max) on each side that only a lost rotor's weak
+        torque can brake, ``free_rate_rad_s`` (at2fbc.yaml's 0.17) on the sides the strong torque
+        brakes; None (symmetric) otherwise. Rotor 1 (left arm) gives right roll, so with it lost a
+        LEFT roll rate is braked by it alone: phi_lo = -brake; rotor 3: phi_hi; rotor 2 (back arm)
+        gives nose-up pitch: theta_hi; rotor 4: theta_lo. Why (bench/ftc_campaign.py task1 --windows):
+        the strong side starts a rotation in 20 ms that the weak one takes ~0.3 s to stop."""
+        st = self.status
+        if st is None or st.gain_set != "recovered":
+            return None
+        lost = [h is RotorHealth.LOST for h in st.health[:4]]
+        free, brake = self._free_rate, brake_rad_s
+        return (-brake if lost[3] else -free, brake if lost[1] else free,
+                -brake if lost[0] else -free, brake if lost[2] else free)
+
     def _suspicion(self, est, time_usec: int, texts) -> None:
         if self.state is FtcState.NOMINAL and est.surprise > self._suspect_sigma:
             self.state, self._suspect_since = FtcState.SUSPECT, time_usec
@@ -200,14 +235,42 @@ class FaultManager:
             texts.append((Severity.NOTICE, "FTC: no rotor fault confirmed: nominal gains"
                           if self.active else "FTC: no rotor fault confirmed"))
 
-    def _spin_rule(self, time_usec: int, health, texts) -> None:
+    def _recovered_rule(self, time_usec: int, est, health, texts) -> bool:
+        """FAULT with the same LOST peripheral rotors for ``recover_hold_s``, each k_hat's sigma
+        below ``recover_sigma`` and each k_hat below ``recover_k``: the ``recovered`` gains
+        (<controller>_recovered.yaml), made for the authority such a loss leaves (a lower rate bound
+        that its ~0.02 N m at k 0.05 can brake; at k 0.1 the weak side brakes twice as hard and the
+        fault-tolerant bounds fly better: beta 0.9 at 12.5-17.5 s, truth, x IAE 2.4-3.2 on them
+        against 2.8-4.1 on the recovered ones).
+        Why the hold and not the estimate alone (Task 1's estimate settles in 0.2-0.5 s): the
+        vehicle's own transient after the fault needs the fault-tolerant bounds (measured, module
+        docstring)."""
+        if self.state is not FtcState.FAULT:
+            self._recover, self._recovered = None, False
+            return False
+        lost = tuple(i for i, h in enumerate(health[:4]) if h is RotorHealth.LOST)
+        if not lost:
+            self._recover, self._recovered = None, False
+            return False
+        if self._recover is None or self._recover[1] != lost:
+            self._recover, self._recovered = (time_usec, lost), False
+        if not self._recovered and time_usec - self._recover[0] >= self._recover_hold_us \
+                and all(est.sigma[i] < self._recover_sigma and est.k[i] < self._recover_k for i in lost):
+            self._recovered = True
+            texts.append((Severity.NOTICE, "FTC: rotor estimate settled: recovered gains"))
+        return self._recovered
+
+    def _spin_rule(self, time_usec: int, est, health, texts) -> None:
         """The relaxed hover for a LOST peripheral rotor (k_hat below k_lost, 25 %): once the same
         LOST set has held ``spin_confirm_s``, spin if it leaves exactly one pair (each lost rotor's
         partner off). The wait lets a second rotor's decision arrive (Task 1's rotors 1 and 2 are
         decided within ~0.1 s of each other: no pair is left, the yaw-holding fault gains fly on).
         Why not trust the yaw-holding verdict alone: a lost rotor's k_hat is ~0.05 (the estimator's
         accuracy), which "offers" 0.02 N m the verdict passes and no controller can use; and with
-        rotors 1 and 3 lost together the roll signature cancels, so rotor 1 is seen only ~15 s later."""
+        rotors 1 and 3 lost together the roll signature cancels, so rotor 1 is seen only ~15 s later.
+        Only while every LOST rotor's k_hat is below ``spin_k_max`` (0.075): a LOST rotor at k_hat 0.1 keeps
+        0.04 N m, which the fault-tolerant gains fly, and Task 1's faults at beta 0.9 decide rotor 2 up
+        to 0.42 s after rotor 1 (survival grid, 22.5 s: it spun on rotor 1 alone before this rule)."""
         if not (self._relaxed_hover and self.active) or self.state in (FtcState.LANDING, FtcState.SPIN):
             return
         lost = tuple(i for i, h in enumerate(health[:4]) if h is RotorHealth.LOST)
@@ -219,6 +282,8 @@ class FaultManager:
             return
         if time_usec - self._lost_since[0] < self._spin_confirm_us:
             return
+        if any(est.k[i] >= self._spin_k_max for i in lost):
+            return          # not judged yet: k_hat 0.1 (beta 0.9) leaves 0.04 N m, a yaw-holding hover
         k = relaxed_pattern(self.airframe, [i for i, h in enumerate(health) if h is RotorHealth.LOST])
         self._lost_since = (time_usec + 10**12, lost)       # judged once per LOST set
         if k is not None:
