@@ -97,7 +97,7 @@ class StateEstimate:
     valid: bool = True
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class EstimatorHealth:
     """How good the navigation filter says it is (ESTIMATOR_STATUS, EKF_STATUS_REPORT).
 

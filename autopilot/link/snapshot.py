@@ -1,4 +1,4 @@
-"""VehicleSnapshot: everything the telemetry builders read, in one frozen record.
+"""VehicleSnapshot: everything the telemetry builders read, in one record.
 
 Owns: the contract between the vehicle wiring (which fills a snapshot once per
 control step from its estimator, navigator, controller, commander and mission
@@ -22,9 +22,11 @@ Vec3 = tuple[float, float, float]
 _ZERO3 = (0.0, 0.0, 0.0)
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class VehicleSnapshot:
-    """The vehicle as telemetry reports it at sim time ``time_usec``."""
+    """The vehicle as telemetry reports it at sim time ``time_usec``. Never changed once
+    built; not frozen because the wiring builds one every control step and a frozen
+    __init__ costs ~0.25 us a field (autopilot/topics.py)."""
 
     time_usec: int                               # sim time, us since sim start
     mode: FlightMode = FlightMode.HOLD           # current flight mode (HEARTBEAT, CURRENT_MODE)
