@@ -58,13 +58,35 @@ GPS_PN, GPS_PE, GPS_PD, GPS_VN, GPS_VE, GPS_VD, BARO, MAG = range(len(CHANNELS))
 _RESET_LABEL = ("position N", "position E", "height", "velocity N", "velocity E", "velocity D")
 # Longest interval one IMU sample is integrated over (s); longer gaps are lost samples.
 _MAX_DT_S = 0.05
-_I3 = np.eye(3)
 
 
-def _skew_neg(a):
-    """-[a]x as a 3x3 array."""
-    ax, ay, az = a
-    return np.array(((0.0, az, -ay), (-az, 0.0, ax), (ay, -ax, 0.0)))
+def _transition_rows(T: float, acc_R, acc_f) -> np.ndarray:
+    """Rows 0..8 of the error-state transition F over one covariance interval (rows 9..14,
+    the biases, are the identity's). With SR the integral of R dt and SF = -[integral of
+    R f dt]x: dtheta' = -SR db_g, dv' = SF dtheta - SR db_a, and dp' = dv integrated over
+    the interval, T dv + (T/2) (SF dtheta - SR db_a)."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = acc_R
+    fx, fy, fz = acc_f
+    h, nh = 0.5 * T, -0.5 * T
+    return np.array((
+        (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r00, -r01, -r02, 0.0, 0.0, 0.0),
+        (0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r10, -r11, -r12, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r20, -r21, -r22, 0.0, 0.0, 0.0),
+        (0.0, fz, -fy, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r00, -r01, -r02),
+        (-fz, 0.0, fx, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r10, -r11, -r12),
+        (fy, -fx, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r20, -r21, -r22),
+        (0.0, h * fz, h * -fy, T, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, nh * r00, nh * r01, nh * r02),
+        (h * -fz, 0.0, h * fx, 0.0, T, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, nh * r10, nh * r11, nh * r12),
+        (h * fy, h * -fx, 0.0, 0.0, 0.0, T, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, nh * r20, nh * r21, nh * r22)))
+
+
+def _propagate(F9: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """F P F^T for F = rows F9 over the identity's last six: the sums matmul_exact made of
+    the full F (F P summed left to right over j, (F P) F^T by numpy's pairwise sum over k),
+    without the products by the identity rows (the same bits, but the sign of an exact
+    zero). Elementwise products and add.reduce, no BLAS: the same bits on every CPU."""
+    FP = np.concatenate(((F9[:, :, None] * P[None, :, :]).sum(axis=1), P[9:]))
+    return np.concatenate(((FP[:, None, :] * F9[None, :, :]).sum(axis=2), FP[:, 9:]), axis=1)
 
 
 def _rot(q):
@@ -74,11 +96,6 @@ def _rot(q):
     return (1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy),
             2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx),
             2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy))
-
-
-def matmul_exact(A: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """A B by elementwise products and add.reduce (no BLAS: the same bits on every CPU)."""
-    return (A[:, :, None] * B[None, :, :]).sum(axis=1)
 
 
 class ErrorStateEkf:
@@ -322,25 +339,14 @@ class ErrorStateEkf:
         if T <= 0.0:
             return
         c = self.config
-        SR = np.array(self._acc_R).reshape(3, 3)
-        SF = _skew_neg(self._acc_f)                    # -[integral of R f dt]x
-        F = np.eye(N_STATES)
-        F[TH:TH + 3, BG:BG + 3] = -SR
-        F[VEL:VEL + 3, TH:TH + 3] = SF
-        F[VEL:VEL + 3, BA:BA + 3] = -SR
-        F[POS:POS + 3, VEL:VEL + 3] = T * _I3
-        F[POS:POS + 3, TH:TH + 3] = (0.5 * T) * SF
-        F[POS:POS + 3, BA:BA + 3] = (-0.5 * T) * SR
-        P = matmul_exact(matmul_exact(F, self.P), F.T)
+        P = _propagate(_transition_rows(T, self._acc_R, self._acc_f), self.P)
         qg = c.gyro_noise_rad_s_rthz ** 2 * T
         qa = c.imu_accel_noise_m_s2_rthz ** 2 * T
-        d = P.ravel()
-        step = N_STATES + 1
-        d[TH * step:(TH + 3) * step:step] += qg
-        d[VEL * step:(VEL + 3) * step:step] += qa
-        d[POS * step:(POS + 3) * step:step] += qa * T * T / 3.0
-        d[BG * step:(BG + 3) * step:step] += c.gyro_bias_rw_rad_s2_rthz ** 2 * T
-        d[BA * step:(BA + 3) * step:step] += c.accel_bias_rw_m_s3_rthz ** 2 * T
+        qp = qa * T * T / 3.0
+        qbg = c.gyro_bias_rw_rad_s2_rthz ** 2 * T
+        qba = c.accel_bias_rw_m_s3_rthz ** 2 * T
+        P.reshape(-1)[::N_STATES + 1] += np.array((qg, qg, qg, qa, qa, qa, qp, qp, qp,
+                                                   qbg, qbg, qbg, qba, qba, qba))
         self.P = 0.5 * (P + P.T)
         self._acc_T = 0.0
         self._acc_R = [0.0] * 9
