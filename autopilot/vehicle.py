@@ -292,7 +292,7 @@ class Vehicle:
             time_usec=time_usec, mode=self._reported_mode(out.mode), armed=out.armed,
             landed_state=out.landed_state, hil_connected=self._hil_connected,
             gps_fix=origin is not None, estimator_ok=bool(est is not None and est.valid), gps=self._gps,
-            estimator_health=self._estimator_health() if self._estimator_health is not None else None,
+            estimator_health=self._estimator_health,
             prearm_ok=bool(self._hil_connected and est is not None and est.valid),
             p_W_m=est.p_W_m, v_W_m_s=est.v_W_m_s, euler_rad=est.euler_rad, omega_B_rad_s=est.omega_B_rad_s,
             origin=origin, home_p_W_m=(0.0, 0.0, 0.0) if origin is not None else None,

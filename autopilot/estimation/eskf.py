@@ -167,11 +167,12 @@ class ErrorStateEkf:
     def pos_horiz_accuracy_m(self) -> float:
         """1-sigma horizontal position accuracy, sqrt(var_N + var_E), as of the last
         covariance prediction (at most ``cov_period_s`` old)."""
-        return math.sqrt(max(0.0, self.P[POS, POS] + self.P[POS + 1, POS + 1]))
+        item = self.P.item               # a Python float: cheaper to add than numpy's scalar
+        return math.sqrt(max(0.0, item(POS, POS) + item(POS + 1, POS + 1)))
 
     @property
     def pos_vert_accuracy_m(self) -> float:
-        return math.sqrt(max(0.0, self.P[POS + 2, POS + 2]))
+        return math.sqrt(max(0.0, self.P.item(POS + 2, POS + 2)))
 
     @property
     def gyro_bias_B_rad_s(self) -> tuple[float, float, float]:
@@ -262,7 +263,7 @@ class ErrorStateEkf:
         """Accuracies, test ratios and flags for ESTIMATOR_STATUS / EKF_STATUS_REPORT."""
         if not self._att_init:
             return None
-        P = self.P
+        var = self.P.diagonal().tolist()     # Python floats: the telemetry asks every step
         c = self.config
         gps_age = (None if self._last_gps_usec is None
                    else (self._t_usec - self._last_gps_usec) * 1e-6)
@@ -271,7 +272,7 @@ class ErrorStateEkf:
         r = self.test_ratio
         return EstimatorHealth(
             time_usec=self._t_usec,
-            attitude_ok=math.sqrt(P[0, 0] + P[1, 1]) < math.radians(c.att_converged_deg),
+            attitude_ok=math.sqrt(var[0] + var[1]) < math.radians(c.att_converged_deg),
             vel_horiz_ok=gps_ok, vel_vert_ok=gps_ok or baro_ok, pos_horiz_ok=self.ready,
             pos_vert_ok=baro_ok or gps_ok,
             gps_glitch=self._reject_since[GPS_PN] is not None or self._reject_since[GPS_PE] is not None,
@@ -281,11 +282,11 @@ class ErrorStateEkf:
             pos_horiz_ratio=max(r[GPS_PN], r[GPS_PE]),
             pos_vert_ratio=max(r[GPS_PD], r[BARO]),
             mag_ratio=r[MAG],
-            vel_variance=P[VEL, VEL] + P[VEL + 1, VEL + 1] + P[VEL + 2, VEL + 2],
-            pos_horiz_accuracy_m=math.sqrt(max(0.0, P[POS, POS] + P[POS + 1, POS + 1])),
-            pos_vert_accuracy_m=math.sqrt(max(0.0, P[POS + 2, POS + 2])),
-            vel_accuracy_m_s=math.sqrt(max(0.0, P[VEL, VEL] + P[VEL + 1, VEL + 1])),
-            yaw_accuracy_rad=math.sqrt(max(0.0, P[2, 2])),
+            vel_variance=var[VEL] + var[VEL + 1] + var[VEL + 2],
+            pos_horiz_accuracy_m=math.sqrt(max(0.0, var[POS] + var[POS + 1])),
+            pos_vert_accuracy_m=math.sqrt(max(0.0, var[POS + 2])),
+            vel_accuracy_m_s=math.sqrt(max(0.0, var[VEL] + var[VEL + 1])),
+            yaw_accuracy_rad=math.sqrt(max(0.0, var[2])),
             rejected=tuple(self.rejected), resets=self.resets)
 
     # ---------------------------------------------------------------- prediction

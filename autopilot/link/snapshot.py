@@ -13,6 +13,7 @@ Must not: open sockets, read clocks or print.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Callable
 
 from autopilot.topics import EstimatorHealth, FlightMode, GpsSample, LandedState, Reference
 from mqshared.geo import GeoOrigin
@@ -36,7 +37,9 @@ class VehicleSnapshot:
     gps_fix: bool = False                        # a 3-D GPS fix is being fused
     gps: GpsSample | None = None                 # the last HIL_GPS as received (GPS_RAW_INT); None = none yet
     estimator_ok: bool = False                   # attitude and position estimates valid (AHRS health)
-    estimator_health: EstimatorHealth | None = None   # the EKF's (ESTIMATOR_STATUS); None = not reported
+    # The EKF's health (ESTIMATOR_STATUS), as a call: only the messages that report it ask,
+    # at 2 Hz, instead of every snapshot (~5 us each); None = not reported.
+    estimator_health: Callable[[], EstimatorHealth | None] | None = None
     prearm_ok: bool = False                      # arming would be accepted now (PREARM_CHECK health)
     p_W_m: Vec3 = _ZERO3                         # estimated position, NED about origin, m
     v_W_m_s: Vec3 = _ZERO3                       # estimated velocity, NED, m/s

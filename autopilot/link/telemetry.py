@@ -147,9 +147,13 @@ def _health_flags(h, table) -> int:
     return flags
 
 
+def _estimator_health(s: VehicleSnapshot):
+    return s.estimator_health() if s.estimator_health is not None else None
+
+
 def estimator_status(s: VehicleSnapshot):
     """Test ratios (> 1: the measurement was rejected) and 1-sigma accuracies of the EKF."""
-    h = s.estimator_health
+    h = _estimator_health(s)
     if h is None:
         return None
     flags = _health_flags(h, _ESTIMATOR_FLAGS)
@@ -161,7 +165,7 @@ def estimator_status(s: VehicleSnapshot):
 
 def ekf_status_report(s: VehicleSnapshot):
     """ArduPilot's EKF_STATUS_REPORT: its "variances" are sqrt(test ratio), 1 = at the gate."""
-    h = s.estimator_health
+    h = _estimator_health(s)
     if h is None:
         return None
     flags = _health_flags(h, _EKF_STATUS_FLAGS)
