@@ -97,7 +97,7 @@ class ControlPipeline:
             self._wrench = None
             motors = (IDLE_NORMALIZED,) * 6 if out.armed else ZERO6
         self._flying = flying
-        self.fault_manager.command(tuple(n * w for n, w in zip(motors, self._w_max)))
+        self.fault_manager.command(tuple([n * w for n, w in zip(motors, self._w_max)]))
         return StepRecord(time_usec, out, fault, self._wrench, alloc, motors)
 
     def _fault_step(self, time_usec: int, sample: SensorSample, estimate: StateEstimate) -> FaultStatus:

@@ -29,6 +29,14 @@ def _merge(box: Outbox, more: Outbox) -> None:
     box.log += more.log
 
 
+def _joined(boxes: list[Outbox]) -> Outbox:
+    """One Outbox with the frames and notices of ``boxes``, in order (most periods: one box)."""
+    box = boxes[0]
+    for more in boxes[1:]:
+        _merge(box, more)
+    return box
+
+
 class LockstepPair:
     def __init__(self, sim: Simulation, vehicle: Vehicle):
         self.sim = sim
@@ -42,13 +50,11 @@ class LockstepPair:
     def step(self, now_wall_s: float) -> Outbox:
         """One period; the vehicle's frames for the ground and its notices (nothing left for the sim)."""
         vehicle, period = self.vehicle, self.period
-        box = Outbox()
-        for frame in period.pending():
-            _merge(box, vehicle.on_hil_datagram(frame, now_wall_s))
+        boxes = [vehicle.on_hil_datagram(frame, now_wall_s) for frame in period.pending()]
         t_usec, data = period.period_datagram()
         self.last_datagram = data
         answers: list[bytes] = []
-        _merge(box, vehicle.on_hil_datagram(data, now_wall_s, answers.append))
+        boxes.append(vehicle.on_hil_datagram(data, now_wall_s, answers.append))
         if len(answers) != 1:
             raise LockstepError(f"t = {t_usec * 1e-6:.3f} s: {len(answers)} answers to one HIL_SENSOR")
         found, _ = split_actuator_controls(answers[0])
@@ -57,7 +63,7 @@ class LockstepPair:
         self.last_answer = answers[0]
         _, _, controls, mode = found[0]
         period.apply(controls, mode)
-        return self.to_sim(box, now_wall_s)
+        return self.to_sim(_joined(boxes), now_wall_s)
 
     def to_sim(self, box: Outbox, now_wall_s: float) -> Outbox:
         """Deliver ``box.hil`` to the sim and the sim's replies to the vehicle, until none are left;

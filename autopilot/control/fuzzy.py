@@ -252,7 +252,7 @@ class IT2FuzzyBank:
         # Row k of pref: weighted sums with the k smallest sorted rules upper,
         # total + rho * (sum of the first k), from one left-to-right running sum.
         cs = self._cs
-        np.cumsum(self._buf, axis=1, out=cs)
+        self._buf.cumsum(axis=1, out=cs)
         np.copyto(self._pref_0, self._total)
         np.multiply(cs, self._rho, out=self._pref_k)
         np.add(self._pref_k, self._total, out=self._pref_k)
