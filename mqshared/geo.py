@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 
 _A = 6378137.0                      # WGS-84 semi-major axis, m
 _E2 = 6.69437999014e-3              # first eccentricity squared
@@ -22,7 +23,9 @@ class GeoOrigin:
     lon_deg: float
     alt_m: float
 
+    @cached_property
     def _radii(self) -> tuple[float, float]:
+        """Radii of curvature at the origin (m): computed once, every GPS fix and truth uses them."""
         s = math.sin(math.radians(self.lat_deg))
         d = 1.0 - _E2 * s * s
         r_north = _A * (1.0 - _E2) / d ** 1.5      # meridian radius of curvature
@@ -30,7 +33,7 @@ class GeoOrigin:
         return r_north, r_east
 
     def to_ned(self, lat_deg: float, lon_deg: float, alt_m: float) -> tuple[float, float, float]:
-        r_north, r_east = self._radii()
+        r_north, r_east = self._radii
         return (
             math.radians(lat_deg - self.lat_deg) * r_north,
             math.radians(lon_deg - self.lon_deg) * r_east,
@@ -38,7 +41,7 @@ class GeoOrigin:
         )
 
     def to_geodetic(self, n_m: float, e_m: float, d_m: float) -> tuple[float, float, float]:
-        r_north, r_east = self._radii()
+        r_north, r_east = self._radii
         return (
             self.lat_deg + math.degrees(n_m / r_north),
             self.lon_deg + math.degrees(e_m / r_east),

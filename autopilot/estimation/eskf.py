@@ -376,7 +376,7 @@ class ErrorStateEkf:
             return
         dx = np.zeros(N_STATES)
         for ch, idx, innov, r_var in queue:
-            innov -= float(dx[idx])
+            innov -= dx.item(idx)
             fused = self._fuse(ch, idx, innov, r_var, dx)
             prev, self._last_rejected[ch] = self._last_rejected[ch], None if fused else innov
             if fused:
@@ -394,7 +394,7 @@ class ErrorStateEkf:
                 self._baro_ref_m -= innov      # the baro re-referenced to the filter's height
                 self._events.append(f"EKF: baro reference reset by {innov:+.1f} m")
                 continue
-            self._reset_state(idx, innov + float(dx[idx]), r_var)
+            self._reset_state(idx, innov + dx.item(idx), r_var)
             dx[idx] = 0.0
             self._events.append(f"EKF: {_RESET_LABEL[ch]} reset by {innov:+.1f} "
                                 f"after {self.config.reset_timeout_s:g} s rejected")
@@ -405,7 +405,7 @@ class ErrorStateEkf:
         dx (in place); False if gated out."""
         P = self.P
         PHt = P[:, idx]
-        S = PHt[idx] + r_var
+        S = P.item(idx, idx) + r_var          # Python floats: cheaper than numpy's scalars
         if not self._gate(ch, innov, S):
             self.rejected[ch] += 1
             if self._reject_since[ch] is None:
@@ -498,7 +498,7 @@ class ErrorStateEkf:
             off = self._gps_hgt_offset_m = d_m - pd
         innov = d_m - off - pd
         if self._baro_ref_m is not None and not self.baro_stuck:
-            if self._gate(GPS_PD, innov, self.P[POS + 2, POS + 2] + r_var):
+            if self._gate(GPS_PD, innov, self.P.item(POS + 2, POS + 2) + r_var):
                 self._reject_since[GPS_PD] = None
                 # The offset follows slowly (one ``gps_hgt_offset_gain`` of each innovation).
                 self._gps_hgt_offset_m = off + innov * self.config.gps_hgt_offset_gain
