@@ -50,10 +50,10 @@ from autopilot.link.missions import MissionServer, item_reached_message
 from autopilot.link.router import Router
 from autopilot.link.services import GcsServices
 from autopilot.link.snapshot import VehicleSnapshot
-from autopilot.link.step_telemetry import MISSION_STATE, SEVERITY, allocation_messages, control_messages
+from autopilot.link.step_telemetry import MISSION_STATE, SEVERITY, allocation_frames, control_frames
 from autopilot.pipeline import ZERO6, ControlPipeline, StepRecord
 from autopilot.settings import VehicleSettings
-from autopilot.link.fdi_telemetry import effectiveness_messages
+from autopilot.link.fdi_telemetry import effectiveness_frames
 from autopilot.topics import FlightMode, MotorCommand
 from autopilot.tuning import vehicle_params
 from mqshared.hil_codec import Framer
@@ -114,7 +114,8 @@ class Vehicle:
         # its own frames (MAVLink's per-link sequence, used by ground tools to count loss):
         # pack through these, never msg.pack(mav) directly. Framer.pack gives pymavlink's
         # bytes at less than half its cost (telemetry is several messages per step).
-        self._gcs = Framer(self._gcs_mav).pack
+        self._gcs_framer = Framer(self._gcs_mav)
+        self._gcs = self._gcs_framer.pack
         self._hil = Framer(self._hil_mav).pack
         rotors = s.airframe.rotors
         self._thrust_max_n = sum(k * w * w for k, w in zip(rotors.thrust_coeff_n_s2, rotors.speed_max_rad_s))
@@ -271,12 +272,12 @@ class Vehicle:
         ms = time_usec // 1000
         if time_usec >= self._next_eff_us:
             self._next_eff_us = time_usec + _EFF_INTERVAL_US
-            box.gcs.extend(self._gcs(m) for m in effectiveness_messages(ms, rec.fault.estimate.k))
+            box.gcs += effectiveness_frames(self._gcs_framer, ms, rec.fault.estimate.k)
             if rec.allocation is not None:
-                box.gcs.extend(self._gcs(m) for m in allocation_messages(ms, rec.allocation))
+                box.gcs += allocation_frames(self._gcs_framer, ms, rec.allocation)
         if rec.wrench is not None and time_usec >= self._next_u_us:
             self._next_u_us = time_usec + _U_INTERVAL_US
-            box.gcs.extend(self._gcs(m) for m in control_messages(ms, rec.wrench))
+            box.gcs += control_frames(self._gcs_framer, ms, rec.wrench)
 
     def _reported_mode(self, mode: FlightMode) -> FlightMode:
         """SPIN while the relaxed hover flies a hold or the mission (LAND and RTL show as themselves)."""
@@ -301,7 +302,7 @@ class Vehicle:
             thrust_ref_norm=(wrench.thrust_n / self._thrust_max_n) if wrench is not None else None,
             motors_normalized=self._motors, mission_seq=out.mission_current,
             mission_total=out.mission_total,
-            mission_state=MISSION_STATE[out.mission_state],
+            mission_state=self.services.missions.mission_state,      # as _after_step set it
             motors_ok=rec.fault.motors_ok)
 
     def _attitude_reference(self, yaw_rad: float) -> tuple[float, float, float]:

@@ -4,7 +4,8 @@ Owns: the wire layout of HIL_SENSOR, HIL_GPS, HIL_STATE_QUATERNION and
 HIL_ACTUATOR_CONTROLS (ids, crc_extra and field order taken from pymavlink's
 generated classes), ``Framer.frame`` (one frame from a packed payload),
 ``Framer.pack`` (any pymavlink message object, as ``msg.pack(mav)``: the
-autopilot's telemetry, several frames per step), ``Decoder`` (its inverse for
+autopilot's telemetry, several frames per step; ``pack_fields`` the same from field
+values), ``Decoder`` (its inverse for
 whole frames, as ``MAVLink.decode``: the ground station's flight logs) and
 ``split`` (pick those messages out of a datagram as plain tuples, everything
 else left for pymavlink). Both ends of the lockstep link use it: the sim to
@@ -105,6 +106,12 @@ class Framer:
         body = _HEADER.pack(len(payload), 0, 0, seq, mav.srcSystem, mav.srcComponent,
                             kind.id_low, kind.id_high) + payload
         return _MAGIC_BYTE + body + _CRC.pack(_crc16(body + kind.crc_extra))
+
+    def pack_fields(self, kind: Kind, *wire_values) -> bytes:
+        """A frame of ``kind`` from its field values in wire order (a char[] field as bytes),
+        the bytes ``pack`` gives for the same message, without building the pymavlink message
+        object (~3 us less a message: the autopilot's NAMED_VALUE streams, one or two a step)."""
+        return self.frame(kind, kind.struct.pack(*wire_values))
 
     def pack(self, msg) -> bytes:
         """Any pymavlink message object as ``msg.pack(mav)`` frames it, then the next

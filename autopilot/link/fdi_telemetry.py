@@ -8,14 +8,13 @@ as the autopilot estimates it, in [0, 1]. The decisions go out as STATUSTEXT
 """
 from __future__ import annotations
 
-from mqshared.mavlink_ids import mavlink
+from autopilot.link.step_telemetry import named_floats
+from mqshared.hil_codec import Framer
 from mqshared.names import motor_eff_name
 
 EFF_NAMES = tuple(motor_eff_name(i).encode() for i in range(1, 7))
 
 
-def effectiveness_messages(time_boot_ms: int, k) -> list:
-    """One NAMED_VALUE_FLOAT per rotor, k clipped to [0, 1]."""
-    ms = time_boot_ms & 0xFFFFFFFF
-    return [mavlink.MAVLink_named_value_float_message(ms, name, min(max(float(v), 0.0), 1.0))
-            for name, v in zip(EFF_NAMES, k)]
+def effectiveness_frames(framer: Framer, time_boot_ms: int, k) -> list[bytes]:
+    """One NAMED_VALUE_FLOAT frame per rotor, k clipped to [0, 1]."""
+    return named_floats(framer, time_boot_ms, EFF_NAMES, [min(max(float(v), 0.0), 1.0) for v in k])

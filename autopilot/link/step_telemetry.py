@@ -6,6 +6,8 @@ message for (QGroundControl's MAVLink Inspector plots them):
 - ``U1``..``U4``: the controller's virtual controls (N, N m; the paper's Fig. 9);
 - ``U1_UNAL``..``U4_UNAL``: what the allocator could not give of them (N, N m);
 - ``MOT_SAT`` (NAMED_VALUE_INT): bit i-1 set while rotor i is at 0 or at W_max.
+These go out as frames packed from their fields (mqshared/hil_codec.py Framer.pack_fields,
+the same bytes as the messages'): at 50 Hz a pymavlink object each would cost ~3 us more.
 Must not: open sockets, read clocks or print.
 """
 from __future__ import annotations
@@ -13,6 +15,7 @@ from __future__ import annotations
 from autopilot.allocation import Allocation
 from autopilot.commander_types import MissionState, Severity
 from autopilot.topics import Wrench
+from mqshared.hil_codec import Framer, Kind
 from mqshared.mavlink_ids import mavlink
 
 SEVERITY = {
@@ -30,21 +33,28 @@ MISSION_STATE = {
 U_NAMES = (b"U1", b"U2", b"U3", b"U4")
 UNALLOCATED_NAMES = (b"U1_UNAL", b"U2_UNAL", b"U3_UNAL", b"U4_UNAL")
 SATURATION_NAME = b"MOT_SAT"
+# Wire order of both: time_boot_ms, value, name.
+NAMED_VALUE_FLOAT = Kind(mavlink.MAVLink_named_value_float_message)
+NAMED_VALUE_INT = Kind(mavlink.MAVLink_named_value_int_message)
 
 
-def _floats(time_boot_ms: int, names, w: Wrench) -> list:
+def named_floats(framer: Framer, time_boot_ms: int, names, values) -> list[bytes]:
+    """One NAMED_VALUE_FLOAT frame per (name, value)."""
     ms = time_boot_ms & 0xFFFFFFFF
-    return [mavlink.MAVLink_named_value_float_message(ms, name, value)
-            for name, value in zip(names, (w.thrust_n, w.roll_nm, w.pitch_nm, w.yaw_nm))]
+    return [framer.pack_fields(NAMED_VALUE_FLOAT, ms, value, name) for name, value in zip(names, values)]
 
 
-def control_messages(time_boot_ms: int, wrench: Wrench) -> list:
+def _wrench(w: Wrench) -> tuple[float, float, float, float]:
+    return w.thrust_n, w.roll_nm, w.pitch_nm, w.yaw_nm
+
+
+def control_frames(framer: Framer, time_boot_ms: int, wrench: Wrench) -> list[bytes]:
     """NAMED_VALUE_FLOAT U1..U4."""
-    return _floats(time_boot_ms, U_NAMES, wrench)
+    return named_floats(framer, time_boot_ms, U_NAMES, _wrench(wrench))
 
 
-def allocation_messages(time_boot_ms: int, allocation: Allocation) -> list:
+def allocation_frames(framer: Framer, time_boot_ms: int, allocation: Allocation) -> list[bytes]:
     """NAMED_VALUE_FLOAT U1_UNAL..U4_UNAL and NAMED_VALUE_INT MOT_SAT."""
     mask = sum(1 << i for i, sat in enumerate(allocation.saturated) if sat)
-    return _floats(time_boot_ms, UNALLOCATED_NAMES, allocation.unallocated) + [
-        mavlink.MAVLink_named_value_int_message(time_boot_ms & 0xFFFFFFFF, SATURATION_NAME, mask)]
+    return named_floats(framer, time_boot_ms, UNALLOCATED_NAMES, _wrench(allocation.unallocated)) + [
+        framer.pack_fields(NAMED_VALUE_INT, time_boot_ms & 0xFFFFFFFF, mask, SATURATION_NAME)]

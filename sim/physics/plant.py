@@ -194,9 +194,10 @@ class Plant:
         """New command or new coefficients: restart the exact motor solution from now."""
         w_now = self.rotor_speeds()
         self._raw_cmd = raw
-        self._cmd = cmd = tuple(
-            0.0 if not w > 0.0 else (m if w > m else float(w)) for w, m in zip(raw, self._w_max))
-        self._d = d = tuple(w - c for w, c in zip(w_now, cmd))
+        # Lists into tuple(), not generators: this runs every HIL period.
+        self._cmd = cmd = tuple([
+            0.0 if not w > 0.0 else (m if w > m else float(w)) for w, m in zip(raw, self._w_max)])
+        self._d = d = tuple([w - c for w, c in zip(w_now, cmd)])
         a, b, c = self._rotors.wrench_expansion(cmd, d)
         self._basis = self._normalize(a) + self._normalize(b) + self._normalize(c)
         self._e = 1.0
