@@ -110,7 +110,7 @@ class Framer:
     def pack_fields(self, kind: Kind, *wire_values) -> bytes:
         """A frame of ``kind`` from its field values in wire order (a char[] field as bytes),
         the bytes ``pack`` gives for the same message, without building the pymavlink message
-        object (~3 us less a message: the autopilot's NAMED_VALUE streams, one or two a step)."""
+        object (~2 us less a message in flight: the autopilot's NAMED_VALUE streams, about one a step)."""
         return self.frame(kind, kind.struct.pack(*wire_values))
 
     def pack(self, msg) -> bytes:

@@ -57,6 +57,50 @@ def test_framer_pack_is_pymavlinks_pack(cls):
         assert ours.seq == ref.seq
 
 
+
+def test_the_named_value_frames_are_pymavlinks_messages():
+    """The autopilot's NAMED_VALUE streams, framed from their fields (Framer.pack_fields via
+    autopilot/link/step_telemetry.py), are the bytes of the pymavlink messages, sequence included."""
+    from autopilot.link.fdi_telemetry import EFF_NAMES, effectiveness_frames
+    from autopilot.link.step_telemetry import U_NAMES, control_frames
+    from autopilot.topics import Wrench
+    ours = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    ref = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    ours.seq = ref.seq = 253                       # wraps within the test
+    framer = Framer(ours)
+    wrench = Wrench(14.7, -0.0, 1e-30, float("nan"))
+    frames = control_frames(framer, 2**32 + 5, wrench) + effectiveness_frames(framer, 7, (1.2, 0.5, -0.1, 1, 0, 0.25))
+    expected = []
+    for name, value in zip(U_NAMES, (14.7, -0.0, 1e-30, float("nan"))):
+        expected.append(mavlink.MAVLink_named_value_float_message(5, name, value).pack(ref))
+        ref.seq = (ref.seq + 1) % 256
+    for name, value in zip(EFF_NAMES, (1.0, 0.5, 0.0, 1.0, 0.0, 0.25)):
+        expected.append(mavlink.MAVLink_named_value_float_message(7, name, value).pack(ref))
+        ref.seq = (ref.seq + 1) % 256
+    assert frames == expected and ours.seq == ref.seq
+
+
+def test_the_allocation_frames_are_pymavlinks_messages():
+    from autopilot.allocation import Allocator
+    from autopilot.link.step_telemetry import UNALLOCATED_NAMES, allocation_frames
+    from autopilot.settings import load_settings
+    from autopilot.topics import Wrench
+    allocation = Allocator(load_settings("at2fbc", "ekf").airframe).allocate(Wrench(60.0, 3.0, -0.2, 0.05))
+    mask = sum(1 << i for i, sat in enumerate(allocation.saturated) if sat)
+    assert mask, "this wrench should saturate a rotor"
+    u = allocation.unallocated
+    messages = [mavlink.MAVLink_named_value_float_message(9, n, v)
+                for n, v in zip(UNALLOCATED_NAMES, (u.thrust_n, u.roll_nm, u.pitch_nm, u.yaw_nm))]
+    messages.append(mavlink.MAVLink_named_value_int_message(9, b"MOT_SAT", mask))
+    ref = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    expected = []
+    for msg in messages:
+        expected.append(msg.pack(ref))
+        ref.seq += 1
+    ours = mavlink.MAVLink(None, SYSTEM_ID, AUTOPILOT_COMPONENT)
+    assert allocation_frames(Framer(ours), 9, allocation) == expected
+
+
 def _same(a, b) -> bool:
     """Equal, NaN equal to NaN, objects compared by their attributes."""
     if isinstance(a, float) and isinstance(b, float):

@@ -7,7 +7,7 @@ message for (QGroundControl's MAVLink Inspector plots them):
 - ``U1_UNAL``..``U4_UNAL``: what the allocator could not give of them (N, N m);
 - ``MOT_SAT`` (NAMED_VALUE_INT): bit i-1 set while rotor i is at 0 or at W_max.
 These go out as frames packed from their fields (mqshared/hil_codec.py Framer.pack_fields,
-the same bytes as the messages'): at 50 Hz a pymavlink object each would cost ~3 us more.
+the same bytes as the messages'): a pymavlink object each would cost ~2 us more.
 Must not: open sockets, read clocks or print.
 """
 from __future__ import annotations
