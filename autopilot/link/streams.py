@@ -17,6 +17,7 @@ Must not: open sockets, read clocks or print.
 """
 from __future__ import annotations
 
+import heapq
 import math
 
 from autopilot.link import modes, telemetry
@@ -67,6 +68,13 @@ class StreamScheduler:
             self._stagger[m] = STAGGER_US * sum(1 for other in self._stagger if self._interval[other] == interval)
         self._oneshots: list[int] = []
         self._last_t: int | None = None
+        # The enabled streams' next times as a heap of (time, rank = order of sending, id),
+        # so that a step looks only at what is due; an entry whose time is no longer the
+        # stream's (_next) is stale and dropped when it surfaces. _fresh: the streams whose
+        # rhythm starts at the next call.
+        self._rank = {m: i for i, m in enumerate(self._interval)}
+        self._heap: list[tuple[int, int, int]] = []
+        self._fresh = set(self._interval)
         # Earliest sim time anything is due: lets the caller skip building a
         # snapshot on the control steps where nothing would be sent.
         self.next_due_us = 0
@@ -88,6 +96,7 @@ class StreamScheduler:
             interval_us = self._defaults.get(msg_id, DISABLED)
         self._interval[msg_id] = int(interval_us)
         self._next[msg_id] = None                    # start the new rhythm at the next call
+        self._fresh.add(msg_id)
         self.next_due_us = 0
         return mavlink.MAV_RESULT_ACCEPTED
 
@@ -99,43 +108,55 @@ class StreamScheduler:
 
     def due(self, time_usec: int) -> list[int]:
         """Message ids to send at sim time ``time_usec``: periodic ones whose time
-        has come, then pending one-shots. Time going backwards (a sim restart)
-        restarts every stream."""
+        has come, in the order of sending, then pending one-shots. Time going
+        backwards (a sim restart) restarts every stream."""
         if self._last_t is not None and time_usec < self._last_t:
             self._next = {m: None for m in self._next}
+            self._heap, self._fresh = [], set(self._interval)
         self._last_t = time_usec
-        out = []
-        nexts = self._next
-        soonest = None                      # earliest next time of the enabled streams
-        for msg_id, interval in self._interval.items():
-            if interval <= 0:
-                continue
-            nxt = nexts[msg_id]
-            if nxt is None:
-                # A new rhythm starts staggered: the k-th stream k control periods in, so the
-                # streams of one rate do not all fall on the same step (each burst of packing
-                # would delay the vehicle's answer to the next HIL_SENSOR in lockstep).
-                # On an absolute grid (multiples of the interval, plus the stagger), so a
-                # stream with stagger 0 (POSITION_TARGET_LOCAL_NED) is sampled at the same sim
-                # times as the forwarded ground truth, whenever the vehicle started streaming.
-                phase = self._stagger[msg_id] % interval
-                nxt = nexts[msg_id] = phase + interval * -(-(time_usec - phase) // interval)
-            if time_usec >= nxt:
-                out.append(msg_id)
-                # keep the grid (no drift), but never schedule into the past after a jump
-                nxt += interval
-                if nxt <= time_usec:
-                    nxt = time_usec + interval
-                nexts[msg_id] = nxt
-            if soonest is None or nxt < soonest:
-                soonest = nxt
+        heap, nexts = self._heap, self._next
+        if self._fresh:
+            self._start(time_usec)
+        due = []
+        while heap and heap[0][0] <= time_usec:
+            nxt, rank, msg_id = heapq.heappop(heap)
+            if nexts[msg_id] != nxt:
+                continue                    # stale: the stream was restarted or disabled
+            due.append((rank, msg_id))
+            # keep the grid (no drift), but never schedule into the past after a jump
+            interval = self._interval[msg_id]
+            nxt += interval
+            if nxt <= time_usec:
+                nxt = time_usec + interval
+            nexts[msg_id] = nxt
+            heapq.heappush(heap, (nxt, rank, msg_id))
+        out = [msg_id for _, msg_id in sorted(due)] if len(due) > 1 else [m for _, m in due]
         if self._oneshots:
             out += [m for m in self._oneshots if m not in out]
             self._oneshots.clear()
-        # This runs every control step: the soonest time is kept in the loop above
-        # instead of a second pass over all streams.
-        self.next_due_us = soonest if soonest is not None else time_usec + 1_000_000
+        while heap and nexts[heap[0][2]] != heap[0][0]:
+            heapq.heappop(heap)             # a stale entry must not say when the next one is due
+        self.next_due_us = heap[0][0] if heap else time_usec + 1_000_000
         return out
+
+    def _start(self, time_usec: int) -> None:
+        """New rhythms for the fresh streams (disabled ones just lose their time).
+
+        Staggered: the k-th stream of a rate k control periods in, so the streams of one
+        rate do not all fall on the same step (each burst of packing would delay the
+        vehicle's answer to the next HIL_SENSOR in lockstep). On an absolute grid
+        (multiples of the interval, plus the stagger), so a stream with stagger 0
+        (POSITION_TARGET_LOCAL_NED) is sampled at the same sim times as the forwarded
+        ground truth, whenever the vehicle started streaming."""
+        for msg_id in self._fresh:
+            interval = self._interval[msg_id]
+            if interval <= 0:
+                self._next[msg_id] = None
+                continue
+            phase = self._stagger[msg_id] % interval
+            nxt = self._next[msg_id] = phase + interval * -(-(time_usec - phase) // interval)
+            heapq.heappush(self._heap, (nxt, self._rank[msg_id], msg_id))
+        self._fresh.clear()
 
 
 class TelemetryService:
