@@ -58,13 +58,35 @@ GPS_PN, GPS_PE, GPS_PD, GPS_VN, GPS_VE, GPS_VD, BARO, MAG = range(len(CHANNELS))
 _RESET_LABEL = ("position N", "position E", "height", "velocity N", "velocity E", "velocity D")
 # Longest interval one IMU sample is integrated over (s); longer gaps are lost samples.
 _MAX_DT_S = 0.05
-_I3 = np.eye(3)
 
 
-def _skew_neg(a):
-    """-[a]x as a 3x3 array."""
-    ax, ay, az = a
-    return np.array(((0.0, az, -ay), (-az, 0.0, ax), (ay, -ax, 0.0)))
+def _transition_rows(T: float, acc_R, acc_f) -> np.ndarray:
+    """Rows 0..8 of the error-state transition F over one covariance interval (rows 9..14,
+    the biases, are the identity's). With SR the integral of R dt and SF = -[integral of
+    R f dt]x: dtheta' = -SR db_g, dv' = SF dtheta - SR db_a, and dp' = dv integrated over
+    the interval, T dv + (T/2) (SF dtheta - SR db_a)."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = acc_R
+    fx, fy, fz = acc_f
+    h, nh = 0.5 * T, -0.5 * T
+    return np.array((
+        (1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r00, -r01, -r02, 0.0, 0.0, 0.0),
+        (0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r10, -r11, -r12, 0.0, 0.0, 0.0),
+        (0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r20, -r21, -r22, 0.0, 0.0, 0.0),
+        (0.0, fz, -fy, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r00, -r01, -r02),
+        (-fz, 0.0, fx, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r10, -r11, -r12),
+        (fy, -fx, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, -r20, -r21, -r22),
+        (0.0, h * fz, h * -fy, T, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, nh * r00, nh * r01, nh * r02),
+        (h * -fz, 0.0, h * fx, 0.0, T, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, nh * r10, nh * r11, nh * r12),
+        (h * fy, h * -fx, 0.0, 0.0, 0.0, T, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, nh * r20, nh * r21, nh * r22)))
+
+
+def _propagate(F9: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """F P F^T for F = rows F9 over the identity's last six: the sums matmul_exact made of
+    the full F (F P summed left to right over j, (F P) F^T by numpy's pairwise sum over k),
+    without the products by the identity rows (the same bits, but the sign of an exact
+    zero). Elementwise products and add.reduce, no BLAS: the same bits on every CPU."""
+    FP = np.concatenate(((F9[:, :, None] * P[None, :, :]).sum(axis=1), P[9:]))
+    return np.concatenate(((FP[:, None, :] * F9[None, :, :]).sum(axis=2), FP[:, 9:]), axis=1)
 
 
 def _rot(q):
@@ -74,11 +96,6 @@ def _rot(q):
     return (1.0 - 2.0 * (yy + zz), 2.0 * (xy - wz), 2.0 * (xz + wy),
             2.0 * (xy + wz), 1.0 - 2.0 * (xx + zz), 2.0 * (yz - wx),
             2.0 * (xz - wy), 2.0 * (yz + wx), 1.0 - 2.0 * (xx + yy))
-
-
-def matmul_exact(A: np.ndarray, B: np.ndarray) -> np.ndarray:
-    """A B by elementwise products and add.reduce (no BLAS: the same bits on every CPU)."""
-    return (A[:, :, None] * B[None, :, :]).sum(axis=1)
 
 
 class ErrorStateEkf:
@@ -150,11 +167,12 @@ class ErrorStateEkf:
     def pos_horiz_accuracy_m(self) -> float:
         """1-sigma horizontal position accuracy, sqrt(var_N + var_E), as of the last
         covariance prediction (at most ``cov_period_s`` old)."""
-        return math.sqrt(max(0.0, self.P[POS, POS] + self.P[POS + 1, POS + 1]))
+        item = self.P.item               # a Python float: cheaper to add than numpy's scalar
+        return math.sqrt(max(0.0, item(POS, POS) + item(POS + 1, POS + 1)))
 
     @property
     def pos_vert_accuracy_m(self) -> float:
-        return math.sqrt(max(0.0, self.P[POS + 2, POS + 2]))
+        return math.sqrt(max(0.0, self.P.item(POS + 2, POS + 2)))
 
     @property
     def gyro_bias_B_rad_s(self) -> tuple[float, float, float]:
@@ -245,7 +263,7 @@ class ErrorStateEkf:
         """Accuracies, test ratios and flags for ESTIMATOR_STATUS / EKF_STATUS_REPORT."""
         if not self._att_init:
             return None
-        P = self.P
+        var = self.P.diagonal().tolist()     # Python floats: the telemetry asks every step
         c = self.config
         gps_age = (None if self._last_gps_usec is None
                    else (self._t_usec - self._last_gps_usec) * 1e-6)
@@ -254,7 +272,7 @@ class ErrorStateEkf:
         r = self.test_ratio
         return EstimatorHealth(
             time_usec=self._t_usec,
-            attitude_ok=math.sqrt(P[0, 0] + P[1, 1]) < math.radians(c.att_converged_deg),
+            attitude_ok=math.sqrt(var[0] + var[1]) < math.radians(c.att_converged_deg),
             vel_horiz_ok=gps_ok, vel_vert_ok=gps_ok or baro_ok, pos_horiz_ok=self.ready,
             pos_vert_ok=baro_ok or gps_ok,
             gps_glitch=self._reject_since[GPS_PN] is not None or self._reject_since[GPS_PE] is not None,
@@ -264,11 +282,11 @@ class ErrorStateEkf:
             pos_horiz_ratio=max(r[GPS_PN], r[GPS_PE]),
             pos_vert_ratio=max(r[GPS_PD], r[BARO]),
             mag_ratio=r[MAG],
-            vel_variance=P[VEL, VEL] + P[VEL + 1, VEL + 1] + P[VEL + 2, VEL + 2],
-            pos_horiz_accuracy_m=math.sqrt(max(0.0, P[POS, POS] + P[POS + 1, POS + 1])),
-            pos_vert_accuracy_m=math.sqrt(max(0.0, P[POS + 2, POS + 2])),
-            vel_accuracy_m_s=math.sqrt(max(0.0, P[VEL, VEL] + P[VEL + 1, VEL + 1])),
-            yaw_accuracy_rad=math.sqrt(max(0.0, P[2, 2])),
+            vel_variance=var[VEL] + var[VEL + 1] + var[VEL + 2],
+            pos_horiz_accuracy_m=math.sqrt(max(0.0, var[POS] + var[POS + 1])),
+            pos_vert_accuracy_m=math.sqrt(max(0.0, var[POS + 2])),
+            vel_accuracy_m_s=math.sqrt(max(0.0, var[VEL] + var[VEL + 1])),
+            yaw_accuracy_rad=math.sqrt(max(0.0, var[2])),
             rejected=tuple(self.rejected), resets=self.resets)
 
     # ---------------------------------------------------------------- prediction
@@ -322,25 +340,14 @@ class ErrorStateEkf:
         if T <= 0.0:
             return
         c = self.config
-        SR = np.array(self._acc_R).reshape(3, 3)
-        SF = _skew_neg(self._acc_f)                    # -[integral of R f dt]x
-        F = np.eye(N_STATES)
-        F[TH:TH + 3, BG:BG + 3] = -SR
-        F[VEL:VEL + 3, TH:TH + 3] = SF
-        F[VEL:VEL + 3, BA:BA + 3] = -SR
-        F[POS:POS + 3, VEL:VEL + 3] = T * _I3
-        F[POS:POS + 3, TH:TH + 3] = (0.5 * T) * SF
-        F[POS:POS + 3, BA:BA + 3] = (-0.5 * T) * SR
-        P = matmul_exact(matmul_exact(F, self.P), F.T)
+        P = _propagate(_transition_rows(T, self._acc_R, self._acc_f), self.P)
         qg = c.gyro_noise_rad_s_rthz ** 2 * T
         qa = c.imu_accel_noise_m_s2_rthz ** 2 * T
-        d = P.ravel()
-        step = N_STATES + 1
-        d[TH * step:(TH + 3) * step:step] += qg
-        d[VEL * step:(VEL + 3) * step:step] += qa
-        d[POS * step:(POS + 3) * step:step] += qa * T * T / 3.0
-        d[BG * step:(BG + 3) * step:step] += c.gyro_bias_rw_rad_s2_rthz ** 2 * T
-        d[BA * step:(BA + 3) * step:step] += c.accel_bias_rw_m_s3_rthz ** 2 * T
+        qp = qa * T * T / 3.0
+        qbg = c.gyro_bias_rw_rad_s2_rthz ** 2 * T
+        qba = c.accel_bias_rw_m_s3_rthz ** 2 * T
+        P.reshape(-1)[::N_STATES + 1] += np.array((qg, qg, qg, qa, qa, qa, qp, qp, qp,
+                                                   qbg, qbg, qbg, qba, qba, qba))
         self.P = 0.5 * (P + P.T)
         self._acc_T = 0.0
         self._acc_R = [0.0] * 9
@@ -369,7 +376,7 @@ class ErrorStateEkf:
             return
         dx = np.zeros(N_STATES)
         for ch, idx, innov, r_var in queue:
-            innov -= float(dx[idx])
+            innov -= dx.item(idx)
             fused = self._fuse(ch, idx, innov, r_var, dx)
             prev, self._last_rejected[ch] = self._last_rejected[ch], None if fused else innov
             if fused:
@@ -387,7 +394,7 @@ class ErrorStateEkf:
                 self._baro_ref_m -= innov      # the baro re-referenced to the filter's height
                 self._events.append(f"EKF: baro reference reset by {innov:+.1f} m")
                 continue
-            self._reset_state(idx, innov + float(dx[idx]), r_var)
+            self._reset_state(idx, innov + dx.item(idx), r_var)
             dx[idx] = 0.0
             self._events.append(f"EKF: {_RESET_LABEL[ch]} reset by {innov:+.1f} "
                                 f"after {self.config.reset_timeout_s:g} s rejected")
@@ -398,7 +405,7 @@ class ErrorStateEkf:
         dx (in place); False if gated out."""
         P = self.P
         PHt = P[:, idx]
-        S = PHt[idx] + r_var
+        S = P.item(idx, idx) + r_var          # Python floats: cheaper than numpy's scalars
         if not self._gate(ch, innov, S):
             self.rejected[ch] += 1
             if self._reject_since[ch] is None:
@@ -491,7 +498,7 @@ class ErrorStateEkf:
             off = self._gps_hgt_offset_m = d_m - pd
         innov = d_m - off - pd
         if self._baro_ref_m is not None and not self.baro_stuck:
-            if self._gate(GPS_PD, innov, self.P[POS + 2, POS + 2] + r_var):
+            if self._gate(GPS_PD, innov, self.P.item(POS + 2, POS + 2) + r_var):
                 self._reject_since[GPS_PD] = None
                 # The offset follows slowly (one ``gps_hgt_offset_gain`` of each innovation).
                 self._gps_hgt_offset_m = off + innov * self.config.gps_hgt_offset_gain
