@@ -322,7 +322,31 @@ class EffectivenessEstimator:
         z2 = self._torque_row(self._f24, y[1], g * self._pitch[1] * xb[1], g * self._pitch[3] * xb[3],
                               self._r_pitch, jr)
         self._surprise = max(abs(z1), abs(z2), abs(z))
+        self._pin_gauge()
         return True
+
+    def _pin_gauge(self) -> None:
+        """Every row sees only c k_i: scaling all k by 1/s and c by s explains every window
+        alike. Fix that freedom with the strongest rotor at k = 1 (a rotor lost or degraded is
+        never the strongest; a loss common to all is the mass factor's by definition)."""
+        f13, f24, fc = self._f13, self._f24, self._fc
+        s = max(f13.x[0], f13.x[1], f24.x[0], f24.x[1], fc.x[0], fc.x[1])
+        if not s > 0.0:
+            return
+        inv = 1.0 / s
+        for f in (f13, f24):
+            f.x[0] *= inv
+            f.x[1] *= inv
+            for row in f.P:
+                row[0] *= inv * inv
+                row[1] *= inv * inv
+        scale = (inv, inv, s)
+        fc.x[0] *= inv
+        fc.x[1] *= inv
+        fc.x[2] = min(fc.hi[2], max(fc.lo[2], fc.x[2] * s))
+        for i in range(3):
+            for j in range(3):
+                fc.P[i][j] *= scale[i] * scale[j]
 
     def _coaxial_signature(self, thrust_residual: float, yaw_residual: float) -> bool:
         """Is the window's yaw innovation nearer what a coaxial rotor's share of this thrust
