@@ -75,6 +75,7 @@ class EffectivenessConfig:
     thrust_floor_n: float = 0.05         # unmodelled thrust per window
     q_k: float = 4e-6                    # random-walk variance of k per window (0.002^2)
     q_c: float = 1e-8                    # ... of the mass factor (it moves on jumps, see below)
+    q_pair_anti: float = 0.8             # roll/pitch pair: the walk's anticorrelation (sum mode slower)
     var_max: float = 0.09                # 0.3^2: a variance no excitation has bounded stops growing here
     jump_sigma: float = 4.0              # innovation beyond this many sigma: an abrupt change
     jump_var: float = 0.04               # added to the variances of the rotors that row sees
@@ -92,11 +93,17 @@ class _Filter:
         self.P = [[var0[i] if i == j else 0.0 for j in range(self.n)] for i in range(self.n)]
         self.lo, self.hi = lo, hi
 
-    def predict(self, q, var_max: float) -> None:
+    def predict(self, q, var_max: float, anti: float = 0.0) -> None:
+        """Random walk q_i per state; ``anti`` (2 states) anticorrelates the pair's walks."""
         P = self.P
+        grow = [P[i][i] < var_max for i in range(self.n)]
         for i in range(self.n):
-            if P[i][i] < var_max:
+            if grow[i]:
                 P[i][i] += q[i]
+        if anti and grow[0] and grow[1]:
+            d = anti * math.sqrt(q[0] * q[1])
+            P[0][1] -= d
+            P[1][0] -= d
 
     def update(self, row: str, h, residual: float, r: float, jump_sigma: float, jump_var: float, jumpable,
                both_ways=()) -> float:
@@ -357,7 +364,7 @@ class EffectivenessEstimator:
     def _torque_row(self, f: "_Filter", y: float, ha: float, hb: float, r: float, jump_sigma: float) -> float:
         """Roll or pitch: y = ha k_a + hb k_b (ha, hb already carry the scale factor)."""
         cfg = self.config
-        f.predict((cfg.q_k, cfg.q_k), cfg.var_max)
+        f.predict((cfg.q_k, cfg.q_k), cfg.var_max, cfg.q_pair_anti)
         return f.update("torque", (ha, hb), y - ha * f.x[0] - hb * f.x[1], r, jump_sigma, cfg.jump_var, (0, 1))
 
     def _estimate(self, time_usec: int, updated: bool) -> EffectivenessEstimate:
