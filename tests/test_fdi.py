@@ -78,6 +78,27 @@ def test_single_partial_loss_converges(motor, beta):
     assert [m for _, m, _ in obs.decisions] == [motor]
 
 
+@pytest.mark.parametrize("motor", [1, 2, 3, 4])
+def test_small_peripheral_loss_on_a_noisy_imu_is_sized_within_2_s(motor):
+    """beta 0.3, the smallest of the issue's peripheral range: what the c k_i gauge and a
+    pair's unexcited sum mode used to bias (seed 2: beta_hat 0.23-0.25)."""
+    obs = Observer(noise=True, seed=2)
+    flight = cl.fly("at2fbc", t_end_s=17.0, faults=((15.0, motor, 0.3),), on_step=obs)
+    assert not flight.crashed
+    assert obs.at(17.0)[motor] == pytest.approx(0.7, abs=0.05)
+    assert {m for _, m, _ in obs.decisions} <= {motor}
+
+
+def test_the_gauge_puts_the_strongest_rotor_at_one():
+    """Every row sees only c k_i: the estimator pins the freedom, so healthy k stay near 1
+    and a common drift goes to the mass factor."""
+    obs = _fly(noise=True, t_end=12.0)
+    est = obs.est
+    states = (*est._f13.x, *est._f24.x, *est._fc.x[:2])     # before the report's clip at 1
+    assert max(states) == pytest.approx(1.0, abs=1e-12) and min(states) > 0.93
+    assert est.estimate.mass_factor == pytest.approx(1.0, abs=0.02)     # nominal mass flown
+
+
 def test_a_thrust_shortfall_is_told_from_a_mass_change_by_the_yaw_torque_it_brings():
     est = EffectivenessEstimator(NOMINAL, 0.004)
     d_thrust = -2.4                                   # N: beta 0.2 on a coaxial rotor at hover
