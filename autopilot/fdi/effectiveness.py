@@ -50,7 +50,11 @@ motion does not excite (e.g. k1 + k3 in level flight, where W1 ~ W3) keeps a
 bounded, honest uncertainty instead of drifting. An innovation beyond
 ``jump_sigma`` standard deviations (an abrupt fault) inflates the variance of
 the rotors that row sees, so a loss is followed within a few windows, while the
-small steady random walk keeps the healthy estimate quiet.
+small steady random walk keeps the healthy estimate quiet. Two directions no window
+determines are fixed: every row sees only c k_i, so after each update the strongest
+rotor is put at k = 1 and the common factor goes to c (``_pin_gauge``); and a roll or
+pitch pair's sum (k1 + k3 in level flight) gets a slower walk than its ratio (the
+walks are anticorrelated by ``q_pair_anti``), so a transient does not move both.
 
 Arithmetic: Python floats, fixed order (no BLAS, no numpy): the same inputs
 give the same estimate on any machine. Units SI.
