@@ -50,7 +50,11 @@ motion does not excite (e.g. k1 + k3 in level flight, where W1 ~ W3) keeps a
 bounded, honest uncertainty instead of drifting. An innovation beyond
 ``jump_sigma`` standard deviations (an abrupt fault) inflates the variance of
 the rotors that row sees, so a loss is followed within a few windows, while the
-small steady random walk keeps the healthy estimate quiet.
+small steady random walk keeps the healthy estimate quiet. Two directions no window
+determines are fixed: every row sees only c k_i, so after each update the strongest
+rotor is put at k = 1 and the common factor goes to c (``_pin_gauge``); and a roll or
+pitch pair's sum (k1 + k3 in level flight) gets a slower walk than its ratio (the
+walks are anticorrelated by ``q_pair_anti``), so a transient does not move both.
 
 Arithmetic: Python floats, fixed order (no BLAS, no numpy): the same inputs
 give the same estimate on any machine. Units SI.
@@ -75,6 +79,7 @@ class EffectivenessConfig:
     thrust_floor_n: float = 0.05         # unmodelled thrust per window
     q_k: float = 4e-6                    # random-walk variance of k per window (0.002^2)
     q_c: float = 1e-8                    # ... of the mass factor (it moves on jumps, see below)
+    q_pair_anti: float = 0.8             # roll/pitch pair: the walk's anticorrelation (sum mode slower)
     var_max: float = 0.09                # 0.3^2: a variance no excitation has bounded stops growing here
     jump_sigma: float = 4.0              # innovation beyond this many sigma: an abrupt change
     jump_var: float = 0.04               # added to the variances of the rotors that row sees
@@ -92,11 +97,17 @@ class _Filter:
         self.P = [[var0[i] if i == j else 0.0 for j in range(self.n)] for i in range(self.n)]
         self.lo, self.hi = lo, hi
 
-    def predict(self, q, var_max: float) -> None:
+    def predict(self, q, var_max: float, anti: float = 0.0) -> None:
+        """Random walk q_i per state; ``anti`` (2 states) anticorrelates the pair's walks."""
         P = self.P
+        grow = [P[i][i] < var_max for i in range(self.n)]
         for i in range(self.n):
-            if P[i][i] < var_max:
+            if grow[i]:
                 P[i][i] += q[i]
+        if anti and grow[0] and grow[1]:
+            d = anti * math.sqrt(q[0] * q[1])
+            P[0][1] -= d
+            P[1][0] -= d
 
     def update(self, row: str, h, residual: float, r: float, jump_sigma: float, jump_var: float, jumpable,
                both_ways=()) -> float:
@@ -322,7 +333,31 @@ class EffectivenessEstimator:
         z2 = self._torque_row(self._f24, y[1], g * self._pitch[1] * xb[1], g * self._pitch[3] * xb[3],
                               self._r_pitch, jr)
         self._surprise = max(abs(z1), abs(z2), abs(z))
+        self._pin_gauge()
         return True
+
+    def _pin_gauge(self) -> None:
+        """Every row sees only c k_i: scaling all k by 1/s and c by s explains every window
+        alike. Fix that freedom with the strongest rotor at k = 1 (a rotor lost or degraded is
+        never the strongest; a loss common to all is the mass factor's by definition)."""
+        f13, f24, fc = self._f13, self._f24, self._fc
+        s = max(f13.x[0], f13.x[1], f24.x[0], f24.x[1], fc.x[0], fc.x[1])
+        if not s > 0.0:
+            return
+        inv = 1.0 / s
+        for f in (f13, f24):
+            f.x[0] *= inv
+            f.x[1] *= inv
+            for row in f.P:
+                row[0] *= inv * inv
+                row[1] *= inv * inv
+        scale = (inv, inv, s)
+        fc.x[0] *= inv
+        fc.x[1] *= inv
+        fc.x[2] = min(fc.hi[2], max(fc.lo[2], fc.x[2] * s))
+        for i in range(3):
+            for j in range(3):
+                fc.P[i][j] *= scale[i] * scale[j]
 
     def _coaxial_signature(self, thrust_residual: float, yaw_residual: float) -> bool:
         """Is the window's yaw innovation nearer what a coaxial rotor's share of this thrust
@@ -333,7 +368,7 @@ class EffectivenessEstimator:
     def _torque_row(self, f: "_Filter", y: float, ha: float, hb: float, r: float, jump_sigma: float) -> float:
         """Roll or pitch: y = ha k_a + hb k_b (ha, hb already carry the scale factor)."""
         cfg = self.config
-        f.predict((cfg.q_k, cfg.q_k), cfg.var_max)
+        f.predict((cfg.q_k, cfg.q_k), cfg.var_max, cfg.q_pair_anti)
         return f.update("torque", (ha, hb), y - ha * f.x[0] - hb * f.x[1], r, jump_sigma, cfg.jump_var, (0, 1))
 
     def _estimate(self, time_usec: int, updated: bool) -> EffectivenessEstimate:
