@@ -22,7 +22,7 @@ import numpy as np
 from autopilot.allocation import Allocator, AllocatorConfig
 from autopilot.control import make_controller
 from autopilot.settings import load_gains
-from autopilot.topics import Reference, StateEstimate, Wrench
+from autopilot.topics import GpsSample, Reference, SensorSample, StateEstimate, Wrench
 from mqshared.airframe import load_airframe
 from mqshared.metrics import integrate_abs, wrap_angle
 from mqshared.names import AXES, TASK1_FAULTS  # noqa: F401  (bench/ and tests take them from here too)
@@ -189,3 +189,15 @@ def fly_step(controller: str, axis: str, step: float, t_end_s: float = 12.0, **k
     else:
         target["xyz".index(axis)] += step
     return fly(controller, hold_reference(tuple(target), yaw), t_end_s, start_p_W_m=start, **kw)
+
+
+def feed_sensors(est, usec: int, sample, fix) -> None:
+    """Hand the sim's sensor models' output (sim/sensors.py: a sample, and a GPS fix or None) to an
+    autopilot estimator as the vehicle's topics, in the units the HIL link carries."""
+    est.on_sensor(SensorSample(usec, sample.accel_B_m_s2, sample.gyro_B_rad_s, sample.mag_B_gauss,
+                               sample.abs_pressure_hpa, sample.pressure_alt_m, sample.temperature_degc,
+                               True, sample.mag_fresh, sample.baro_fresh))
+    if fix is not None:
+        est.on_gps(GpsSample(usec, fix.lat_e7 * 1e-7, fix.lon_e7 * 1e-7, fix.alt_mm * 1e-3,
+                             (fix.vn_cm_s * 1e-2, fix.ve_cm_s * 1e-2, fix.vd_cm_s * 1e-2),
+                             fix.eph_cm * 1e-2, fix.epv_cm * 1e-2, 3, fix.satellites_visible))

@@ -21,13 +21,14 @@ from autopilot.control import make_controller
 from autopilot.control.spin import SpinController, SpinGains
 from autopilot.estimation import make_estimator
 from autopilot.settings import load_estimator_config, load_gains
-from autopilot.topics import GpsSample, GroundTruth, Reference, SensorSample, Wrench
+from autopilot.topics import GroundTruth, Reference, Wrench
 from mqshared.airframe import load_airframe
 from mqshared.strict_yaml import load_file
 from sim.config import load_sim_config
 from sim.physics.models import make_plant
 from sim.sensors import SensorSuite
-from tests.closed_loop import NOMINAL_AIRFRAME, PLANT_AIRFRAME, ROOT, estimate_from_truth, hold_reference
+from tests.closed_loop import (NOMINAL_AIRFRAME, PLANT_AIRFRAME, ROOT, estimate_from_truth, feed_sensors,
+                               hold_reference)
 
 SPIN_GAINS = ROOT / "configs" / "controllers" / "spin.yaml"
 
@@ -70,12 +71,7 @@ class SensorEstimator:
         lat, lon, alt = self._suite.origin.to_geodetic(*tr.p_W_m)
         est = self._est
         est.on_truth(GroundTruth(usec, tr.q_WB, tr.omega_B_rad_s, lat, lon, alt, tr.v_W_m_s))
-        est.on_sensor(SensorSample(usec, s.accel_B_m_s2, s.gyro_B_rad_s, s.mag_B_gauss, s.abs_pressure_hpa,
-                                   s.pressure_alt_m, s.temperature_degc, True, s.mag_fresh, s.baro_fresh))
-        if g is not None:
-            est.on_gps(GpsSample(usec, g.lat_e7 * 1e-7, g.lon_e7 * 1e-7, g.alt_mm * 1e-3,
-                                 (g.vn_cm_s * 1e-2, g.ve_cm_s * 1e-2, g.vd_cm_s * 1e-2),
-                                 g.eph_cm * 1e-2, g.epv_cm * 1e-2, 3, g.satellites_visible))
+        feed_sensors(est, usec, s, g)
         return est.estimate()
 
     def home_offset(self):

@@ -28,12 +28,14 @@ from autopilot.allocation import Allocator
 from autopilot.control import make_controller
 from autopilot.estimation import make_estimator
 from autopilot.settings import load_estimator_config, load_gains
-from autopilot.topics import GpsSample, GroundTruth, Reference, SensorSample
+from autopilot.topics import GroundTruth, Reference
 from mqshared.airframe import load_airframe
 from mqshared.metrics import integrate_abs
 from sim.config import load_sim_config
 from sim.physics.models import make_plant
 from sim.sensors import SensorSuite
+
+from closed_loop import feed_sensors
 
 WAIT_S = 3.0
 HIL_DT_S = 0.004
@@ -66,13 +68,7 @@ def fly_task1(estimator: str, seed: int = 1):
         s, g = suite.sample(tr, usec)
         lat, lon, alt = suite.origin.to_geodetic(*tr.p_W_m)
         est.on_truth(GroundTruth(usec, tr.q_WB, tr.omega_B_rad_s, lat, lon, alt, tr.v_W_m_s))
-        est.on_sensor(SensorSample(usec, s.accel_B_m_s2, s.gyro_B_rad_s, s.mag_B_gauss,
-                                   s.abs_pressure_hpa, s.pressure_alt_m, s.temperature_degc,
-                                   True, s.mag_fresh, s.baro_fresh))
-        if g is not None:
-            est.on_gps(GpsSample(usec, g.lat_e7 * 1e-7, g.lon_e7 * 1e-7, g.alt_mm * 1e-3,
-                                 (g.vn_cm_s * 1e-2, g.ve_cm_s * 1e-2, g.vd_cm_s * 1e-2),
-                                 g.eph_cm * 1e-2, g.epv_cm * 1e-2, 3, g.satellites_visible))
+        feed_sensors(est, usec, s, g)
         e = est.estimate()
         if k >= n_wait:
             assert e is not None and e.valid, f"{estimator} not ready after {WAIT_S} s"

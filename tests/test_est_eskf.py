@@ -270,7 +270,8 @@ def fly_spinning_plant(rate_rad_s=SPIN_RAD_S, seed=1):
     runs on the sensors: hover from t = 0 (the filter initialises in the air), spin-up over
     4-6 s, held to 14 s. Returns per 4 ms step (t, q_est, q_true, p_est - p_true, omega_z)."""
     from autopilot.allocation import Allocator
-    from autopilot.topics import GpsSample as Gps, SensorSample as Sensor, Wrench
+    from autopilot.topics import Wrench
+    from closed_loop import feed_sensors
     from mqshared.airframe import load_airframe
     from mqshared.rotations import rotate_world_to_body
     from sim.config import load_sim_config
@@ -291,12 +292,7 @@ def fly_spinning_plant(rate_rad_s=SPIN_RAD_S, seed=1):
         usec = k * 4000
         tr = plant.truth()
         s, fix = suite.sample(tr, usec)
-        est.on_sensor(Sensor(usec, s.accel_B_m_s2, s.gyro_B_rad_s, s.mag_B_gauss, s.abs_pressure_hpa,
-                             s.pressure_alt_m, s.temperature_degc, True, s.mag_fresh, s.baro_fresh))
-        if fix is not None:
-            est.on_gps(Gps(usec, fix.lat_e7 * 1e-7, fix.lon_e7 * 1e-7, fix.alt_mm * 1e-3,
-                           (fix.vn_cm_s * 1e-2, fix.ve_cm_s * 1e-2, fix.vd_cm_s * 1e-2),
-                           fix.eph_cm * 1e-2, fix.epv_cm * 1e-2, 3, fix.satellites_visible))
+        feed_sensors(est, usec, s, fix)
         e = est.estimate()
         t = usec * 1e-6
         if e is not None and est.origin is not None:
