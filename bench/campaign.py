@@ -39,6 +39,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "bench"))
 from pair import thirty_s_scenario  # noqa: E402  (bench/ is not a package)
+from ground.campaign_run import default_workers  # noqa: E402
 
 SCENARIO = ROOT / "configs" / "scenarios" / "task1_rigid_ekf.yaml"
 TIMINGS = {"rtf", "flight_wall_s", "wall_s"}
@@ -114,7 +115,7 @@ def main() -> int:
     for workers in (1, 2):
         for way in ways:
             camp[way, workers] = campaign(spec, tmp / f"{way}{workers}", workers, way == "after")
-    udp_workers = max(1, (os.cpu_count() or 1) // 2)     # the UDP transport's default (one pair per 2 cores)
+    udp_workers = default_workers("udp")
     camp["udp", udp_workers] = campaign(spec, tmp / "udp_campaign", udp_workers, False, "udp")
     load1 = os.getloadavg()
     same_runs = all(c[1] == camp["after", 1][1] for c in camp.values())
