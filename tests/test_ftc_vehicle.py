@@ -2,20 +2,14 @@
 process exchanging the HIL datagrams (mqharness/lockstep.py): what a user sees over MAVLink."""
 import pytest
 
-from autopilot.settings import load_gains, load_settings
+from autopilot.settings import load_gains
 from autopilot.topics import FlightMode
-from autopilot.vehicle import Vehicle
-from ground.missions_format import load_mission
 from ground.statustext import TextAssembler
-from mqharness.lockstep import LockstepPair
-from mqshared.airframe import load_airframe
 from mqshared.mavlink_ids import mavlink
 from mqshared.resources import config_path
-from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
-from sim.config import load_sim_config
 from sim.faults import FaultEvent, FaultSchedule
 
-from mission_wire import wire_items
+from mission_wire import mission_pair
 
 START_S = 3.0
 
@@ -23,13 +17,7 @@ START_S = 3.0
 def fly(faults, t_end_s, ftc=True):
     """(vehicle, [(t_s, msg)] sent to the ground, gain sets seen) of a Task 1 flight on truth, no noise."""
     schedule = FaultSchedule(tuple(FaultEvent(START_S + t, m, b) for t, m, b in faults))
-    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
-                           schedule, 1, False)
-    vehicle = Vehicle(load_settings("at2fbc", "truth", autostart_at_s=START_S, ftc=ftc))
-    assert vehicle.commander.set_mission(wire_items(load_mission(config_path("missions", "task1_rectangle.yaml")))).ok
-    pair = LockstepPair(sim, vehicle)
-    parser = mavlink.MAVLink(None)
-    parser.robust_parsing = True
+    sim, vehicle, pair, parser = mission_pair(schedule, "task1_rectangle.yaml", "truth", False, START_S, ftc)
     sent, gains = [], []
     while sim.time_usec * 1e-6 <= t_end_s:
         t = sim.time_usec * 1e-6

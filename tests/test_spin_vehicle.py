@@ -5,20 +5,12 @@ spinning."""
 import numpy as np
 import pytest
 
-from autopilot.settings import load_settings
-from autopilot.vehicle import Vehicle
-from ground.missions_format import load_mission
 from ground.statustext import TextAssembler
-from mqharness.lockstep import LockstepPair
-from mqshared.airframe import load_airframe
 from mqshared.flight_modes import MODES
 from mqshared.mavlink_ids import mavlink
-from mqshared.resources import config_path
-from sim.app import DEFAULT_AIRFRAME, DEFAULT_CONFIG, build_simulation
-from sim.config import load_sim_config
 from sim.faults import FaultEvent, FaultSchedule
 
-from mission_wire import wire_items
+from mission_wire import mission_pair
 
 START_S, LOSS_S, LAND_S = 3.0, 13.0, 21.0
 SPIN_MODE = next(m.custom_mode for m in MODES if m.name == "SPIN")
@@ -27,13 +19,7 @@ MODE = {name: next(m.custom_mode for m in MODES if m.name == name) for name in (
 
 def fly(command: str = "land"):
     schedule = FaultSchedule((FaultEvent(LOSS_S, 1, 1.0), FaultEvent(LOSS_S, 3, 1.0)))
-    sim = build_simulation(load_sim_config(DEFAULT_CONFIG), load_airframe(DEFAULT_AIRFRAME), "rigid",
-                           schedule, 1, True)
-    vehicle = Vehicle(load_settings("at2fbc", "ekf", autostart_at_s=START_S, ftc=True))
-    assert vehicle.commander.set_mission(wire_items(load_mission(config_path("missions", "task4_hold.yaml")))).ok
-    pair = LockstepPair(sim, vehicle)
-    parser = mavlink.MAVLink(None)
-    parser.robust_parsing = True
+    sim, vehicle, pair, parser = mission_pair(schedule, "task4_hold.yaml", "ekf", True, START_S)
     assembler, texts, beats, rows = TextAssembler(), [], [], []
     landing = False
     while sim.time_usec * 1e-6 <= LAND_S + 35.0:
