@@ -95,7 +95,7 @@ class FaultStatus:
     estimate: EffectivenessEstimate
     health: tuple[RotorHealth, ...]
     state: FtcState
-    gain_set: str                       # "healthy", "fault" or "severe"
+    gain_set: str                       # "healthy", "fault", "severe" or "recovered"
     effectiveness: tuple[float, ...]    # for the allocator (1 = nominal)
     texts: tuple[tuple[Severity, str], ...]
     land: bool                          # ask the commander to land now (once)
@@ -195,14 +195,15 @@ class FaultManager:
 
     def gains_for(self, time_usec: int, v_ref_W_m_s) -> str:
         """The gain set to fly this control step, given the reference velocity (m/s) it tracks:
-        ``fault`` / ``severe`` while the state machine says so, ``fault`` within ``guard_s`` of a reference velocity
+        ``fault`` / ``severe`` / ``recovered`` while the state machine says so, ``fault`` within ``guard_s`` of a reference velocity
         jump (the manoeuvre guard, module docstring), else ``healthy``. Monitor-only: ``healthy``."""
         v = (float(v_ref_W_m_s[0]), float(v_ref_W_m_s[1]), float(v_ref_W_m_s[2]))
         last, self._v_ref = self._v_ref, (time_usec, v)
         if not self.active:
             return "healthy"
         if last is not None and time_usec > last[0]:
-            dv = math.sqrt(sum((a - b) * (a - b) for a, b in zip(v, last[1])))
+            dx, dy, dz = v[0] - last[1][0], v[1] - last[1][1], v[2] - last[1][2]
+            dv = math.sqrt(dx * dx + dy * dy + dz * dz)
             if dv > self._guard_accel * (time_usec - last[0]) * 1e-6:
                 self._guard_until = time_usec + self._guard_us
         if self.status is not None and self.status.gain_set != "healthy":

@@ -58,6 +58,7 @@ class ControlPipeline:
         # Saturation feedback (PX4 setSaturationStatus) with --ftc, to the controllers that adapt.
         self._set_saturation = getattr(controller, "set_saturation", None) if ftc else None
         self._set_rate_bounds = getattr(controller, "set_rate_bounds", None) if ftc else None
+        self._rate_bounds = None        # the bounds last set (None: +-rate_max)
         self._flying, self._wrench = False, None
         self._spin_setup = spin         # (nominal airframe, SpinGains) or None: no relaxed hover
         self._spin = None               # (SpinController, SpinAllocator) once SPIN
@@ -85,7 +86,10 @@ class ControlPipeline:
         if self._ftc:           # the fault manager's gain set, with its manoeuvre guard
             self._use_gains(self.fault_manager.gains_for(time_usec, out.reference.v_W_m_s))
             if self._set_rate_bounds is not None:     # direction-dependent while recovered
-                self._set_rate_bounds(self.fault_manager.rate_bounds(self.controller.gains.rate_max))
+                bounds = self.fault_manager.rate_bounds(self.controller.gains.rate_max)
+                if bounds != self._rate_bounds:       # set_gains restores +-rate_max (None)
+                    self._rate_bounds = bounds
+                    self._set_rate_bounds(bounds)
         flying, alloc = out.armed and not out.idle, None
         if flying:
             controller, allocator = self._spin or (self.controller, self.allocator)
@@ -94,7 +98,7 @@ class ControlPipeline:
             self._wrench = controller.update(t_s, dt_s, estimate, out.reference)
             alloc = allocator.allocate(self._wrench)
             motors = alloc.normalized
-            if self._set_saturation is not None:
+            if self._set_saturation is not None and self._spin is None:
                 self._set_saturation(alloc.unallocated)
         else:
             self._wrench = None
@@ -131,10 +135,16 @@ class ControlPipeline:
         self.commander.note(f"Relaxed hover: spinning at {controller.spin_rate_cmd_rad_s:+g} rad/s on the "
                             f"{controller.axis} pair; yaw references ignored", Severity.CRITICAL)
 
+    def adapt(self) -> None:
+        """The flying controller's learning for the step just answered (AT2FBC's adaptive laws);
+        run by the wiring after the answer is sent, while the sim steps."""
+        (self._spin[0] if self._spin is not None else self.controller).adapt()
+
     def _use_gains(self, name: str) -> None:
         if name != self._gain_set:
             self._gain_set = name
             self.controller.set_gains(self._gain_sets[name])
+            self._rate_bounds = None
 
     def stop(self) -> None:
         """The plant is gone: nothing flies until the commander says so again."""

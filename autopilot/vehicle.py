@@ -212,8 +212,7 @@ class Vehicle:
         answer(self._last_answer)
         # The sim steps on that answer; the controller's learning for the next step
         # (AT2FBC's adaptive laws) runs meanwhile instead of before it.
-        if not self.pipeline.spinning:
-            self.controller.adapt()
+        self.pipeline.adapt()
         if self._record is not None:
             self._after_step(time_usec, box, now_wall_s, stepped)
 

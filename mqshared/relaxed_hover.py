@@ -92,7 +92,7 @@ def spin_trim(airframe: Airframe, k, spin_rate_rad_s: float) -> SpinTrim | None:
     return SpinTrim(float(spin_rate_rad_s), tuple(x), w, h_z, u4, tuple(axes))
 
 
-def spin_sign(airframe: Airframe, trim: SpinTrim) -> float:
+def spin_sign(trim: SpinTrim) -> float:
     """The better spin direction: opposite to the rotors' net momentum h_z, so the total
     angular momentum Iz r + h_z (what a torque must precess) is smaller. +1 or -1."""
     return 1.0 if trim.h_z_kg_m2_s <= 0.0 else -1.0

@@ -158,7 +158,7 @@ def assess_relaxed(airframe: Airframe, losses, spin_limit_rad_s: float = SPIN_LI
             rank = 4                     # both torques: the tilt is fully actuated at any r
         points.append(SpinPoint(trim, iz * r + trim.h_z_kg_m2_s, rank))
     hover = spin_trim(airframe, k, 0.0)
-    best = spin_sign(airframe, hover) if hover is not None else 1.0
+    best = spin_sign(hover) if hover is not None else 1.0
     return RelaxedHover(tuple(float(b) for b in losses), spin_limit_rad_s, spin_range, tuple(points), best)
 
 

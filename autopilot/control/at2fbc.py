@@ -21,8 +21,8 @@ and c_z = c_psi = 2 rad/s, matching the reaching rate k_j1 = 2 of Table 1.
 Tilt and rate bounds (the paper has none): c1 e' + c2 e is the implicit attitude
 setpoint -c3 theta*; it is clipped to +-c3 tilt_max. The surface is then used as
 s_theta = theta' - r_theta with the implicit rate setpoint
-r_theta = -(c3 theta + c1 e' + c2 e) clipped to +-rate_max (identical to Eq. 23
-while nothing clips). While a part is clipped its derivative is left out of the
+r_theta = -(c3 theta + c1 e' + c2 e) clipped to +-rate_max, or to the per-direction
+bounds of set_rate_bounds (active FTC) (identical to Eq. 23 while nothing clips). While a part is clipped its derivative is left out of the
 known terms. U1 is kept in [u1_min_g, u1_max_g] m g and the cos(phi) cos(theta)
 divisor of Eq. (28) is floored at cos(1.5 tilt_max) so U1 stays positive.
 

@@ -105,7 +105,7 @@ class SpinController:
                              f"(effectiveness {tuple(k)!r})")
         self.axis = trim.axes[0]
         self.gains = gains
-        self.spin_sign = spin_sign(airframe, trim)
+        self.spin_sign = spin_sign(trim)
         self.spin_rate_cmd_rad_s = self.spin_sign * gains.spin_rate_rad_s
         self._m = airframe.mass_kg
         self._g = airframe.gravity_m_s2

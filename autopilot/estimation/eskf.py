@@ -263,7 +263,7 @@ class ErrorStateEkf:
         """Accuracies, test ratios and flags for ESTIMATOR_STATUS / EKF_STATUS_REPORT."""
         if not self._att_init:
             return None
-        var = self.P.diagonal().tolist()     # Python floats: the telemetry asks every step
+        var = self.P.diagonal().tolist()     # Python floats, read one by one below
         c = self.config
         gps_age = (None if self._last_gps_usec is None
                    else (self._t_usec - self._last_gps_usec) * 1e-6)
