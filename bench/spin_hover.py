@@ -17,12 +17,12 @@ from pathlib import Path
 import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(ROOT / "tests"))
 
 from autopilot.control.spin import SpinController, SpinGains  # noqa: E402
 from autopilot.topics import Reference  # noqa: E402
 from mqshared.strict_yaml import load_file  # noqa: E402
-from tests.spin_loop import SPIN_GAINS, SensorEstimator, fly_spin  # noqa: E402
+from spin_loop import SPIN_GAINS, SensorEstimator, fly_spin  # noqa: E402  (tests/ is not a package)
 
 GAINS = load_file(SPIN_GAINS, SpinGains)
 

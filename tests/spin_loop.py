@@ -27,8 +27,8 @@ from mqshared.strict_yaml import load_file
 from sim.config import load_sim_config
 from sim.physics.models import make_plant
 from sim.sensors import SensorSuite
-from tests.closed_loop import (NOMINAL_AIRFRAME, PLANT_AIRFRAME, ROOT, estimate_from_truth, feed_sensors,
-                               hold_reference)
+from closed_loop import (NOMINAL_AIRFRAME, PLANT_AIRFRAME, ROOT, estimate_from_truth, feed_sensors,
+                         hold_reference)
 
 SPIN_GAINS = ROOT / "configs" / "controllers" / "spin.yaml"
 

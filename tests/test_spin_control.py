@@ -11,8 +11,8 @@ from mqshared.airframe import load_airframe
 from mqshared.strict_yaml import load_file
 from sim.feasibility import lqr_gains
 from sim.physics.rotors import effectiveness_matrix
-from tests.closed_loop import NOMINAL_AIRFRAME
-from tests.spin_loop import SPIN_GAINS, SensorEstimator, fly_spin
+from closed_loop import NOMINAL_AIRFRAME
+from spin_loop import SPIN_GAINS, SensorEstimator, fly_spin
 
 NOMINAL = load_airframe(NOMINAL_AIRFRAME)
 GAINS = load_file(SPIN_GAINS, SpinGains)
