@@ -69,8 +69,8 @@ def bound_iae(noise: np.ndarray, t0_s: float, t1_s: float, origin_fixes: int,
               rest_until_s: float = 0.0) -> tuple[float, float]:
     """(N, E) IAE over [t0, t1] of the known-motion filter's position error (see the docstring);
     before ``rest_until_s`` it also knows the velocity is zero (the vehicle at rest)."""
-    s = load_sim_config(DEFAULT_CONFIG).sensors
-    imu_dt = load_sim_config(DEFAULT_CONFIG).hil_period_usec * 1e-6
+    cfg = load_sim_config(DEFAULT_CONFIG)
+    s, imu_dt = cfg.sensors, cfg.hil_period_usec * 1e-6
     q_vel = s.accel.noise_m_s2 ** 2 * imu_dt                   # m^2/s^3: velocity random walk
     q_acc = (9.81 * s.gyro.noise_rad_s) ** 2 * imu_dt          # tilt random walk, as acceleration
     r_pos, r_vel = s.gps.noise_horizontal_m ** 2, s.gps.noise_velocity_m_s ** 2
