@@ -24,13 +24,17 @@ from typing import Literal
 
 import numpy as np
 
-from ground.scenario import AxisValues, Expectations, FaultEvent, PlantChange, Scenario, judge, load_scenario
+from ground.fdi_report import judge_fdi
+from ground.scenario import (AxisValues, Expectations, FaultEvent, PlantChange, Scenario, judge, judge_estimate,
+                            load_scenario)
 from mqshared.metrics import wilson_interval
 from mqshared.resources import controller_variants
 from mqshared.names import AXES, HORIZONTAL_AXES
 from mqshared.strict_yaml import ConfigError, load_file
 
 # PX4's failure tests' verdict: no crash, the mission completed, max horizontal error < 5 m.
+# Expectations a run's report.json cannot answer (they need the tlog): scenario files only.
+_PER_SCENARIO_ONLY = ("landed_and_disarmed", "max_error_from_s")
 DEFAULT_SUCCESS = Expectations(no_crash=True, mission_completed=True, max_error=AxisValues(x=5.0, y=5.0))
 Controller = str      # a controller or a bundled variant (mqshared/resources.py controller_variants)
 
@@ -111,6 +115,10 @@ def plan_campaign(c: Campaign, base_dir: Path) -> Plan:
         raise ConfigError(f"{path}: give exactly one of grid and random")
     if not c.scenarios:
         raise ConfigError(f"{path}: scenarios: name at least one scenario file")
+    for key in _PER_SCENARIO_ONLY:
+        if getattr(c.success, key) != getattr(Expectations(), key):
+            raise ConfigError(f"{path}: success: {key} is judged from the flight log, which a campaign "
+                              "keeps only for failed runs: state it in the scenario's expectations")
     scenarios = {}
     for rel in c.scenarios:
         scn, items = load_scenario(Path(base_dir) / rel)
@@ -258,9 +266,12 @@ def apply_params(scn: Scenario, params: dict, base_dir: Path = Path(".")) -> Sce
 def verdict(campaign: Campaign, report: dict) -> tuple[bool, str | None, list[dict]]:
     """(passed, the first failure's name, every check) of one run's report."""
     checks = list(report["expectations"]) if campaign.scenario_expectations else []
+    s = campaign.success
     checks += [{**c, "name": "success." + c["name"]} for c in
-               judge(campaign.success, report["iae"], report["max_abs_error"], report["crashed"],
-                     report["completed"], report.get("max_horizontal_error_m"))]
+               judge(s, report["iae"], report["max_abs_error"], report["crashed"], report["completed"],
+                     report.get("max_horizontal_error_m"))
+               + judge_fdi(report.get("fdi") or {}, s.fdi_max_delay_s, s.fdi_max_error)
+               + judge_estimate(s, report.get("estimate_error_iae"))]
     failed = [c["name"] for c in checks if not c["passed"]]
     if any(name.endswith("no_crash") for name in failed):
         return False, f"crash: {report['crash_reason']}", checks

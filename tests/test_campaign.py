@@ -103,6 +103,23 @@ def test_verdict_adds_the_campaign_criteria_to_the_scenario_expectations(tmp_pat
     assert not passed and failure == "success.max_error.x" and len(checks) == 3
 
 
+def test_success_judges_the_estimate_and_fdi_keys_and_refuses_what_needs_the_log(tmp_path):
+    campaign = GRID.replace("success: {no_crash: true, max_error: {x: 0.4}}",
+                            "success: {estimate_error_iae_max: {north: 1.0}, fdi_max_error: 0.05}")
+    plan = load_campaign(write(tmp_path, campaign))
+    report = {"expectations": [], "iae": {"x": 1.0}, "max_abs_error": {"x": 0.5}, "crashed": False,
+              "completed": True, "crash_reason": "", "estimate_error_iae": {"north": 1.5},
+              "fdi": {"4": {"fault_t_s": 1.5, "beta": 0.3, "beta_hat": 0.28, "detection_delay_s": 0.1,
+                            "false_alarms": 0}}}
+    passed, failure, checks = verdict(plan.campaign, report)
+    names = [c["name"] for c in checks]
+    assert not passed and failure == "success.estimate_error_iae_max.north", names
+    assert "success.fdi_max_error.motor4" in names and "success.fdi_false_alarms" in names, names
+    for key in ("landed_and_disarmed: true", "max_error_from_s: 5.0"):
+        with pytest.raises(ConfigError, match=key.split(":")[0]):
+            load_campaign(write(tmp_path, GRID.replace("no_crash: true", key)))
+
+
 def _campaign_cmd(path, out, *extra):
     return [sys.executable, "-m", "ground.scenario_cli", "campaign", str(path), "--out", str(out), *extra]
 
