@@ -226,6 +226,18 @@ class FaultManager:
         return (-brake if lost[3] else -free, brake if lost[1] else free,
                 -brake if lost[0] else -free, brake if lost[2] else free)
 
+    def allocation_lost(self) -> tuple[bool, bool, bool, bool]:
+        """The peripheral rotors 1..4 the allocator is told are LOST (Allocator.set_lost: the request
+        only they give is clipped on the pair the momentum null pins), while the recovered gains fly;
+        all False otherwise. Not in the fault-tolerant phase: the transient after a fault needs every
+        bit of the weak torque (Task 1 EKF seeds 1-10 with it there too: 10 of 10 drift away)."""
+        st = self.status
+        if st is None or st.gain_set != "recovered":
+            return (False,) * 4
+        h = st.health
+        return (h[0] is RotorHealth.LOST, h[1] is RotorHealth.LOST, h[2] is RotorHealth.LOST,
+                h[3] is RotorHealth.LOST)
+
     def _suspicion(self, est, time_usec: int, texts) -> None:
         if self.state is FtcState.NOMINAL and est.surprise > self._suspect_sigma:
             self.state, self._suspect_since = FtcState.SUSPECT, time_usec

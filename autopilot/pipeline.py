@@ -59,6 +59,7 @@ class ControlPipeline:
         self._set_saturation = getattr(controller, "set_saturation", None) if ftc else None
         self._set_rate_bounds = getattr(controller, "set_rate_bounds", None) if ftc else None
         self._rate_bounds = None        # the bounds last set (None: +-rate_max)
+        self._lost = (False,) * 4       # the allocator's lost peripheral rotors last set
         self._flying, self._wrench = False, None
         self._spin_setup = spin         # (nominal airframe, SpinGains) or None: no relaxed hover
         self._spin = None               # (SpinController, SpinAllocator) once SPIN
@@ -123,6 +124,10 @@ class ControlPipeline:
                 c.note(f"FTC: landing refused: {result.reason}", Severity.CRITICAL)
         if self._ftc:
             self.allocator.set_effectiveness(fdi.effectiveness)
+            lost = self.fault_manager.allocation_lost()
+            if lost != self._lost:              # the lost-rotor clip while recovered
+                self._lost = lost
+                self.allocator.set_lost(lost)
         return fdi
 
     def _engage_spin(self, k, estimate: StateEstimate) -> None:
@@ -158,4 +163,6 @@ class ControlPipeline:
         self._spin = None
         self._use_gains("healthy")
         self.allocator.set_effectiveness((1.0,) * 6)
+        self._lost = (False,) * 4
+        self.allocator.set_lost()
         self.stop()

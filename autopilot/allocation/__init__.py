@@ -66,6 +66,7 @@ class AllocatorConfig:
     p_min: float = 0.05         # peripheral collective band, fraction of W_max^2
     p_max: float = 0.1          # (hover sits at 0.076: about +-0.15 N before the pair moves)
     null_momentum: str = "all"  # "all" rotors, "peripheral" only, or "off"
+    lost_request_nm: float = 0.15   # _limit_lost: the clip of a request only a lost rotor gives
 
 
 class Allocation(NamedTuple):
@@ -125,6 +126,8 @@ class Allocator:
         cfg = config or AllocatorConfig()
         if not 0.0 <= cfg.coax_share <= 1.0 or not 0.0 <= cfg.p_min <= cfg.p_max <= 1.0:
             raise ValueError("allocator: need 0 <= coax_share <= 1 and 0 <= p_min <= p_max <= 1")
+        if not cfg.lost_request_nm > 0.0:
+            raise ValueError(f"allocator: lost_request_nm must be > 0, got {cfg.lost_request_nm!r}")
         if cfg.null_momentum not in ("all", "peripheral", "off"):
             raise ValueError(f"allocator: null_momentum {cfg.null_momentum!r} is not all, peripheral or off")
         r = airframe.rotors
@@ -153,7 +156,9 @@ class Allocator:
                         self._inv_2lkt, self._p_lo, self._p_hi)
         self._null_all = cfg.null_momentum == "all"
         self._null_off = cfg.null_momentum == "off"
+        self._lost_lim_u = cfg.lost_request_nm * self._inv_2lkt
         self.set_effectiveness((1.0,) * 6)
+        self.set_lost()
 
     def set_effectiveness(self, k) -> None:
         """Rotor effectiveness k_i = 1 - beta_i (rotors 1..6) to allocate with, e.g. the autopilot's
@@ -176,17 +181,72 @@ class Allocator:
     def coax_nominal_speed_rad_s(self) -> float:
         return math.sqrt(self._c_nom)
 
+    def set_lost(self, lost=(False,) * 4) -> None:
+        """Peripheral rotors 1..4 judged LOST by the fault estimator (their effectiveness is not
+        passed to set_effectiveness: dividing W^2 by ~0.05 breaks the momentum null). See
+        _limit_lost for what the allocator does with them. All False (the default): the nominal
+        allocation bit for bit."""
+        self._lost = tuple(bool(v) for v in lost)
+        if len(self._lost) != 4:
+            raise ValueError(f"allocator: lost needs 4 flags (rotors 1..4), got {lost!r}")
+        self._lost_any = any(self._lost)
+
     def allocate(self, wrench: Wrench) -> Allocation:
+        u1, u4 = wrench.thrust_n, wrench.yaw_nm
+        half, inv_2lkt = self._consts[2], self._consts[10]
+        u2 = wrench.roll_nm * inv_2lkt
+        u2 = -half if u2 < -half else half if u2 > half else u2
+        u3 = wrench.pitch_nm * inv_2lkt
+        u3 = -half if u3 < -half else half if u3 > half else u3
+        if self._lost_any:
+            u2, u3 = self._limit_lost(u1, u2, u3, u4)
+        p13, p24, c, q = self._distribute(u1, u2, u3, u4)
+        m1, m2, m3, m4, m5, m6 = self._xmax
+        x1, x2, x3, x4, x5, x6 = p13 + u2, p24 - u3, p13 - u2, p24 + u3, c + q, c - q
+        if self._scaled:
+            i1, i2, i3, i4, i5, i6 = self._inv_k
+            x1, x2, x3, x4, x5, x6 = x1 * i1, x2 * i2, x3 * i3, x4 * i4, x5 * i5, x6 * i6
+        # Clamp into [0, W_max^2] (only reached when saturated).
+        x1 = 0.0 if x1 < 0.0 else m1 if x1 > m1 else x1
+        x2 = 0.0 if x2 < 0.0 else m2 if x2 > m2 else x2
+        x3 = 0.0 if x3 < 0.0 else m3 if x3 > m3 else x3
+        x4 = 0.0 if x4 < 0.0 else m4 if x4 > m4 else x4
+        x5 = 0.0 if x5 < 0.0 else m5 if x5 > m5 else x5
+        x6 = 0.0 if x6 < 0.0 else m6 if x6 > m6 else x6
+        sq = math.sqrt
+        w1, w2, w3, w4, w5, w6 = sq(x1), sq(x2), sq(x3), sq(x4), sq(x5), sq(x6)
+        i1, i2, i3, i4, i5, i6 = self._inv_wmax
+        return Allocation((w1, w2, w3, w4, w5, w6),
+                          (w1 * i1, w2 * i2, w3 * i3, w4 * i4, w5 * i5, w6 * i6),
+                          (x1, x2, x3, x4, x5, x6), wrench, self._model)
+
+    def _limit_lost(self, u1: float, u2: float, u3: float, u4: float) -> tuple[float, float]:
+        """(u2, u3) with the request that only a lost rotor gives clipped at ``lost_request_nm``, on
+        the pair with the smaller collective only (the pair whose split the momentum null pins:
+        with rotors 1 and 2 lost after Task 1's faults, (2, 4) at 0.04-0.07 W_max^2 against (1, 3)
+        at 0.16-0.27). Beyond the clip the request only drives the lost rotor toward W_max (its k of
+        that as torque) and raises its pair's collective, so that when both weak sides saturate the
+        split can no longer null the rotors' momentum and the gyroscopic torque h_z omega, up to
+        four times the weak torque, turns the vehicle the wrong way."""
+        l1, l2, l3, l4 = self._lost
+        w2 = (l1 and u2 > 0.0) or (l3 and u2 < 0.0)
+        w3 = (l4 and u3 > 0.0) or (l2 and u3 < 0.0)
+        if not (w2 or w3):
+            return u2, u3
+        p13, p24, _, _ = self._distribute(u1, 0.0 if w2 else u2, 0.0 if w3 else u3, u4)
+        lim = self._lost_lim_u
+        if p24 < p13:
+            if w3:
+                u3 = lim if u3 > lim else -lim if u3 < -lim else u3
+        elif w2:
+            u2 = lim if u2 > lim else -lim if u2 < -lim else u2
+        return u2, u3
+
+    def _distribute(self, u1: float, u2: float, u3: float, u4: float):
+        """(p13, p24, c, q) for thrust u1, the half-differentials u2, u3 (already clipped) and yaw u4."""
         # Plain floats and conditional expressions instead of min()/max() calls (same
         # results, ties and NaN included): this runs every control step.
         xp, xc, half, half_c, thrust_nom, kt4, kt2, ktc2, kdc2, kd2, inv_2lkt, p_lo, p_hi = self._consts
-        u1 = wrench.thrust_n
-        u4 = wrench.yaw_nm
-        roll, pitch = wrench.roll_nm, wrench.pitch_nm
-        u2 = roll * inv_2lkt
-        u2 = -half if u2 < -half else half if u2 > half else u2
-        u3 = pitch * inv_2lkt
-        u3 = -half if u3 < -half else half if u3 > half else u3
         a2 = u2 if u2 > 0.0 else -u2
         a3 = u3 if u3 > 0.0 else -u3
         # Thrust: the peripherals' collective within its band; roll/pitch first, so
@@ -246,24 +306,7 @@ class Allocator:
         q = (u4 - kd2 * (p24 - p13)) / kdc2
         q = -room if -room > q else q
         q = room if room < q else q
-        m1, m2, m3, m4, m5, m6 = self._xmax
-        x1, x2, x3, x4, x5, x6 = p13 + u2, p24 - u3, p13 - u2, p24 + u3, c + q, c - q
-        if self._scaled:
-            i1, i2, i3, i4, i5, i6 = self._inv_k
-            x1, x2, x3, x4, x5, x6 = x1 * i1, x2 * i2, x3 * i3, x4 * i4, x5 * i5, x6 * i6
-        # Clamp into [0, W_max^2] (only reached when saturated).
-        x1 = 0.0 if x1 < 0.0 else m1 if x1 > m1 else x1
-        x2 = 0.0 if x2 < 0.0 else m2 if x2 > m2 else x2
-        x3 = 0.0 if x3 < 0.0 else m3 if x3 > m3 else x3
-        x4 = 0.0 if x4 < 0.0 else m4 if x4 > m4 else x4
-        x5 = 0.0 if x5 < 0.0 else m5 if x5 > m5 else x5
-        x6 = 0.0 if x6 < 0.0 else m6 if x6 > m6 else x6
-        sq = math.sqrt
-        w1, w2, w3, w4, w5, w6 = sq(x1), sq(x2), sq(x3), sq(x4), sq(x5), sq(x6)
-        i1, i2, i3, i4, i5, i6 = self._inv_wmax
-        return Allocation((w1, w2, w3, w4, w5, w6),
-                          (w1 * i1, w2 * i2, w3 * i3, w4 * i4, w5 * i5, w6 * i6),
-                          (x1, x2, x3, x4, x5, x6), wrench, self._model)
+        return p13, p24, c, q
 
     def _momentum_split(self, s: float, u2: float, u3: float, m: float) -> float:
         """p13 (with p24 = s - p13) such that sqrt(x1) + sqrt(x3) - sqrt(x2) - sqrt(x4) = m.
