@@ -66,7 +66,7 @@ class AllocatorConfig:
     p_min: float = 0.05         # peripheral collective band, fraction of W_max^2
     p_max: float = 0.1          # (hover sits at 0.076: about +-0.15 N before the pair moves)
     null_momentum: str = "all"  # "all" rotors, "peripheral" only, or "off"
-    lost_request_nm: float = 0.15   # _limit_lost: the clip of a request only a lost rotor gives
+    lost_request_nm: float = 0.15   # _limit_lost: the floor of the cut of a lost rotor's direction
 
 
 class Allocation(NamedTuple):
@@ -221,26 +221,47 @@ class Allocator:
                           (x1, x2, x3, x4, x5, x6), wrench, self._model)
 
     def _limit_lost(self, u1: float, u2: float, u3: float, u4: float) -> tuple[float, float]:
-        """(u2, u3) with the request that only a lost rotor gives clipped at ``lost_request_nm``, on
-        the pair with the smaller collective only (the pair whose split the momentum null pins:
-        with rotors 1 and 2 lost after Task 1's faults, (2, 4) at 0.04-0.07 W_max^2 against (1, 3)
-        at 0.16-0.27). Beyond the clip the request only drives the lost rotor toward W_max (its k of
-        that as torque) and raises its pair's collective, so that when both weak sides saturate the
-        split can no longer null the rotors' momentum and the gyroscopic torque h_z omega, up to
-        four times the weak torque, turns the vehicle the wrong way."""
+        """(u2, u3) with a request that only a lost rotor gives cut back, on the pair whose split the
+        momentum null pins (the one with the smaller collective: with rotors 1 and 2 lost after
+        Task 1's faults, (2, 4) at 0.04-0.07 W_max^2 against (1, 3) at 0.16-0.27), to the largest
+        value (not below ``lost_request_nm``) at which the split still nulls the rotors' momentum.
+        Beyond it the request buys only the lost rotor's k of itself as torque, while the broken
+        null's gyroscopic torque h_z omega (up to four times the weak torque) turns the vehicle the
+        wrong way. Bisection in six steps; runs only while a lost rotor's direction is asked for."""
         l1, l2, l3, l4 = self._lost
         w2 = (l1 and u2 > 0.0) or (l3 and u2 < 0.0)
         w3 = (l4 and u3 > 0.0) or (l2 and u3 < 0.0)
         if not (w2 or w3):
             return u2, u3
         p13, p24, _, _ = self._distribute(u1, 0.0 if w2 else u2, 0.0 if w3 else u3, u4)
-        lim = self._lost_lim_u
-        if p24 < p13:
-            if w3:
-                u3 = lim if u3 > lim else -lim if u3 < -lim else u3
-        elif w2:
-            u2 = lim if u2 > lim else -lim if u2 < -lim else u2
-        return u2, u3
+        pitch = p24 < p13
+        if not (w3 if pitch else w2):
+            return u2, u3
+        u = u3 if pitch else u2
+        sign, lo, hi = (1.0 if u > 0.0 else -1.0), self._lost_lim_u, abs(u)
+
+        def cut(a: float) -> tuple[float, float]:
+            return (u2, sign * a) if pitch else (sign * a, u3)
+
+        if hi <= lo or self._null_ok(u1, *cut(hi), u4):
+            return u2, u3
+        for _ in range(6):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if self._null_ok(u1, *cut(mid), u4) else (lo, mid)
+        return cut(lo)
+
+    def _null_ok(self, u1: float, u2: float, u3: float, u4: float) -> bool:
+        """Whether the distribution of (u1..u4) nulls the rotors' momentum (sum s_i W_i within
+        2 % of sqrt(W_max^2) of a peripheral rotor)."""
+        p13, p24, c, q = self._distribute(u1, u2, u3, u4)
+        sq = math.sqrt
+        c5, c6 = c + q, c - q
+        if self._scaled:
+            c5, c6 = c5 * self._inv_k[4], c6 * self._inv_k[5]
+        m = self._pair_sign * (sq(max(c5, 0.0)) - sq(max(c6, 0.0)))
+        g = (sq(max(p13 + u2, 0.0)) + sq(max(p13 - u2, 0.0))
+             - sq(max(p24 - u3, 0.0)) - sq(max(p24 + u3, 0.0)))
+        return abs(g - m) < 0.02 * sq(self._xp)
 
     def _distribute(self, u1: float, u2: float, u3: float, u4: float):
         """(p13, p24, c, q) for thrust u1, the half-differentials u2, u3 (already clipped) and yaw u4."""
