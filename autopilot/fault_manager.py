@@ -216,7 +216,7 @@ class FaultManager:
         torque can brake, ``free_rate_rad_s`` (at2fbc.yaml's 0.17) on the sides the strong torque
         brakes; None (symmetric) otherwise. Rotor 1 (left arm) gives right roll, so with it lost a
         LEFT roll rate is braked by it alone: phi_lo = -brake; rotor 3: phi_hi; rotor 2 (back arm)
-        gives nose-up pitch: theta_hi; rotor 4: theta_lo. Why (bench/ftc_campaign.py task1 --windows):
+        gives nose-down pitch, so with it lost a nose-up rate is braked by it alone: theta_hi; rotor 4: theta_lo. Why (bench/ftc_campaign.py task1 --windows):
         the strong side starts a rotation in 20 ms that the weak one takes ~0.3 s to stop."""
         st = self.status
         if st is None or st.gain_set != "recovered":

@@ -1,7 +1,7 @@
 """Benchmark (not a test): the physics floor of Task 1's post-fault tracking error (issue 10).
 
 After Task 1's faults (beta1 = beta2 = 0.95 at 15 s) rotor 1 (left arm) gives right roll and
-rotor 2 (back arm) nose-up pitch with only k = 0.05 of l Kt W_max^2: those directions keep
+rotor 2 (back arm) nose-down pitch with only k = 0.05 of l Kt W_max^2: those directions keep
 0.0197 N m, the opposite ones 0.39 N m. Whatever the controller, the horizontal error
 over 15-30 s cannot be lower than what the best torque history gives. This script finds that
 history per axis by linear programming (scipy HiGHS): small-angle translation
@@ -104,9 +104,9 @@ def main(argv=None) -> int:
     lkt_x = [af.arm_length_m * kt * w * w for kt, w in zip(r.thrust_coeff_n_s2, r.speed_max_rad_s)]
     ix, iy, _ = af.inertia_kg_m2
     g = af.gravity_m_s2
-    # pitch U3 = l Kt (W4^2 - W2^2): nose-up (negative) from rotor 2 only; roll U2 = l Kt (W1^2 - W3^2)
+    # pitch U3 = l Kt (W4^2 - W2^2): nose-down (negative) from rotor 2 only; roll U2 = l Kt (W1^2 - W3^2)
     axes = {"x": (iy, -args.k_lost * lkt_x[1], lkt_x[3], -g), "y": (ix, -lkt_x[2], args.k_lost * lkt_x[0], g)}
-    print(f"weak torque: nose-up {args.k_lost * lkt_x[1]:.4f} N m (Iy {iy}), right roll "
+    print(f"weak torque: nose-down {args.k_lost * lkt_x[1]:.4f} N m (Iy {iy}), right roll "
           f"{args.k_lost * lkt_x[0]:.4f} N m (Ix {ix}); strong {lkt_x[3]:.3f} / {lkt_x[2]:.3f} N m")
     best = {}
     # "anticipating": one torque history for 15-30 s (it may tilt before a corner: the mission is known);

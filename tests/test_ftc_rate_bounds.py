@@ -24,7 +24,7 @@ def _status(gain_set, health):
 
 
 @pytest.mark.parametrize("health, bounds", [
-    ((L, L, H, H, H, H), (-0.17, 0.12, -0.12, 0.17)),      # Task 1: no nose-up, no right roll of its own
+    ((L, L, H, H, H, H), (-0.17, 0.12, -0.12, 0.17)),      # Task 1: no nose-down, no right roll of its own
     ((H, H, L, L, H, H), (-0.12, 0.17, -0.17, 0.12)),
     ((L, H, H, H, L, H), (-0.17, 0.17, -0.12, 0.17)),      # a coaxial loss changes no rate bound
 ])
@@ -52,7 +52,7 @@ def _static(rate_max):
 
 
 def test_at2fbc_clips_each_rate_side_at_its_own_bound():
-    # north of the reference the setpoint asks a nose-down (positive) pitch rate, south a nose-up one
+    # north of the reference the setpoint asks a nose-up (positive) pitch rate, south a nose-down one
     for e in (2.0, -2.0):
         sym_12, sym_17 = _pitch_torque(_static(0.12), e), _pitch_torque(_static(0.17), e)
         assert sym_12 != sym_17

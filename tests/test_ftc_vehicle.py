@@ -111,6 +111,8 @@ def test_a_settled_peripheral_loss_flies_the_recovered_gains():
     assert all(g == tolerant for t, g in gains if fault_t + 0.04 < t < max(lost) + 1.99)
     assert all(g == recovered for t, g in gains if settled[0][0] + 0.01 < t)
     assert not vehicle.pipeline.spinning and vehicle.commander.mode is not FlightMode.LAND
-    # and the controller flies the direction-dependent rate bounds (no nose-up, no right roll left)
+    # and the controller flies the direction-dependent rate bounds (no nose-down, no right roll left)
     assert vehicle.pipeline.fault_manager.rate_bounds(recovered.rate_max) == (-0.17, 0.12, -0.12, 0.17)
     assert vehicle.controller._rate_bounds == (-0.17, 0.12, -0.12, 0.17)
+    # and the allocator cuts what only the lost rotors 1 and 2 give (Allocator.set_lost)
+    assert vehicle.pipeline.fault_manager.allocation_lost() == (True, True, False, False)
