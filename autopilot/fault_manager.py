@@ -216,8 +216,9 @@ class FaultManager:
         torque can brake, ``free_rate_rad_s`` (at2fbc.yaml's 0.17) on the sides the strong torque
         brakes; None (symmetric) otherwise. Rotor 1 (left arm) gives right roll, so with it lost a
         LEFT roll rate is braked by it alone: phi_lo = -brake; rotor 3: phi_hi; rotor 2 (back arm)
-        gives nose-down pitch, so with it lost a nose-up rate is braked by it alone: theta_hi; rotor 4: theta_lo. Why (bench/ftc_campaign.py task1 --windows):
-        the strong side starts a rotation in 20 ms that the weak one takes ~0.3 s to stop."""
+        gives nose-down pitch, so with it lost a nose-up rate is braked by it alone: theta_hi;
+        rotor 4: theta_lo. Why (bench/ftc_campaign.py task1 --windows): the strong side starts a
+        rotation in 20 ms that the weak one takes ~0.3 s to stop."""
         st = self.status
         if st is None or st.gain_set != "recovered":
             return None
@@ -228,9 +229,10 @@ class FaultManager:
 
     def allocation_lost(self) -> tuple[bool, bool, bool, bool]:
         """The peripheral rotors 1..4 the allocator is told are LOST (Allocator.set_lost: the request
-        only they give is clipped on the pair the momentum null pins), while the recovered gains fly;
+        only they give is cut back where the momentum null needs it), while the recovered gains fly;
         all False otherwise. Not in the fault-tolerant phase: the transient after a fault needs every
-        bit of the weak torque (Task 1 EKF seeds 1-10 with it there too: 10 of 10 drift away)."""
+        bit of the weak torque (Task 1, EKF seeds 1-10, with it there too: median x IAE 7.18 against
+        4.67, no seed within the targets)."""
         st = self.status
         if st is None or st.gain_set != "recovered":
             return (False,) * 4

@@ -1,8 +1,8 @@
 """Control allocation: from the virtual controls (U1..U4) of Eq. (3) to six rotor speeds.
 
 Owns: the map from a Wrench to rotor speed commands in [0, W_max,i], using ONLY
-the autopilot's nominal airframe (no fault knowledge: faults show up through the
-feedback loop, DESIGN 4). Unknowns x_i = W_i^2, written as
+the autopilot's nominal airframe and what the vehicle itself estimated (set_effectiveness,
+set_lost from the fault manager; never the injected faults, DESIGN 4). Unknowns x_i = W_i^2, written as
   x1 = p13 + u2,  x3 = p13 - u2,  x4 = p24 + u3,  x2 = p24 - u3,
   x5 = C + q,     x6 = C - q,
 so that Eq. (3) splits into U1 = 2 Kt (p13 + p24) + 2 K't C, U2 = 2 l Kt u2,
@@ -36,7 +36,9 @@ Priority when something cannot be met (PX4's desaturation idea): roll/pitch
 first (u2, u3 clipped only beyond what the peripherals can ever give; the
 pairs' collectives rise to make room), then yaw (C is moved to make room for
 q), then thrust. What could not be allocated is reported (``unallocated``) with
-per-rotor ``saturated`` flags (x_i at 0 or at W_max,i^2).
+per-rotor ``saturated`` flags (x_i at 0 or at W_max,i^2). Peripheral rotors the fault
+manager calls LOST (``set_lost``) are asked for no more in their own direction than the
+momentum null allows (``_limit_lost``); the cut shows in ``unallocated``.
 
 Closed form plus at most six safeguarded Newton steps for the momentum split,
 plain floats (runs every control step). Assumes the four peripheral rotors share (Kt, Kd) and the
