@@ -15,8 +15,8 @@ faults:   # DESIGN 6: at 15 s (the paper's "60 s" is erratum 4)
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # task1_rigid_ekf.yaml's limits; measured with FTC 2026-12-20 (mq-scenario campaign
-                # configs/campaigns/task1_ftc_survival.yaml): x 7.13, y 3.58, z 0.42, phi 0.60, theta 0.80, psi 0.27
+expectations:   # task1_rigid_ekf.yaml's limits; measured 2026-12-21 (mq-scenario run task1_rigid_ekf_ftc):
+                # x 4.24, y 3.68, z 0.42, phi 0.64, theta 0.65, psi 0.27 (2026-12-20: x 7.13, y 3.58)
   no_crash: true
   mission_completed: true
   iae_max: {x: 9.5, y: 5.5, z: 1.0, phi: 0.75, theta: 0.9, psi: 0.4}

@@ -17,7 +17,7 @@ faults:
   - {t_s: 15.0, motor: 1, loss: 0.95}
   - {t_s: 15.0, motor: 2, loss: 0.95}
   - {t_s: 15.0, motor: 5, loss: 0.5}
-expectations:   # mq-scenario run 2026-12-20, with the manoeuvre guard and the FDI yaw-signature rule: x 7.43, y 3.35, z 0.126, psi 0.126 (x 7.01, y 3.28 before the rule)
+expectations:   # mq-scenario run 2026-12-21 (recovered gains, rate bounds, the allocator's lost-rotor cut): x 4.10, y 3.20, z 0.111, psi 0.127 (2026-12-20, before the recovered gains: x 7.43, y 3.35)
   no_crash: true
   mission_completed: true
   iae_max: {x: 8.0, y: 4.5, z: 0.3, psi: 0.3}
