@@ -219,10 +219,9 @@ class FaultManager:
         gives nose-down pitch, so with it lost a nose-up rate is braked by it alone: theta_hi;
         rotor 4: theta_lo. Why (bench/ftc_campaign.py task1 --windows): the strong side starts a
         rotation in 20 ms that the weak one takes ~0.3 s to stop."""
-        st = self.status
-        if st is None or st.gain_set != "recovered":
+        lost = self._recovered_lost()
+        if lost is None:
             return None
-        lost = [h is RotorHealth.LOST for h in st.health[:4]]
         free, brake = self._free_rate, brake_rad_s
         return (-brake if lost[3] else -free, brake if lost[1] else free,
                 -brake if lost[0] else -free, brake if lost[2] else free)
@@ -233,12 +232,14 @@ class FaultManager:
         all False otherwise. Not in the fault-tolerant phase: the transient after a fault needs every
         bit of the weak torque (Task 1, EKF seeds 1-10, with it there too: median x IAE 7.18 against
         4.67, no seed within the targets)."""
+        return self._recovered_lost() or (False,) * 4
+
+    def _recovered_lost(self):
+        """Which of the peripheral rotors 1..4 are LOST while the recovered gains fly, else None."""
         st = self.status
         if st is None or st.gain_set != "recovered":
-            return (False,) * 4
-        h = st.health
-        return (h[0] is RotorHealth.LOST, h[1] is RotorHealth.LOST, h[2] is RotorHealth.LOST,
-                h[3] is RotorHealth.LOST)
+            return None
+        return tuple(h is RotorHealth.LOST for h in st.health[:4])
 
     def _suspicion(self, est, time_usec: int, texts) -> None:
         if self.state is FtcState.NOMINAL and est.surprise > self._suspect_sigma:

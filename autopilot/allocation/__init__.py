@@ -145,6 +145,7 @@ class Allocator:
         self._xsat = tuple(x * (1.0 - 1e-9) for x in self._xmax)
         self._inv_wmax = tuple(1.0 / w for w in self._wmax)
         self._xp = min(self._xmax[:4])
+        self._half_xp = 0.5 * self._xp      # the largest |u2|, |u3|
         self._xc = min(self._xmax[4:])
         weight = airframe.mass_kg * airframe.gravity_m_s2
         self._c_nom = min(cfg.coax_share * weight / (2.0 * self._ktc), 0.5 * self._xc)
@@ -195,7 +196,7 @@ class Allocator:
 
     def allocate(self, wrench: Wrench) -> Allocation:
         u1, u4 = wrench.thrust_n, wrench.yaw_nm
-        half, inv_2lkt = self._consts[2], self._consts[10]
+        half, inv_2lkt = self._half_xp, self._inv_2lkt
         u2 = wrench.roll_nm * inv_2lkt
         u2 = -half if u2 < -half else half if u2 > half else u2
         u3 = wrench.pitch_nm * inv_2lkt

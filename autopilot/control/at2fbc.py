@@ -195,7 +195,7 @@ class AT2FBC:
         self._m, self._g, self._inertia = m, n.gravity_m_s2, (ix, iy, iz)
         # Gains unpacked once per retune: update() runs at 250 Hz.
         self._k = (g.c_z, g.c_psi, g.c1_theta, g.c2_theta, g.c3_theta, g.c1_phi, g.c2_phi, g.c3_phi,
-                   g.c3_theta * g.tilt_max, g.c3_phi * g.tilt_max, g.rate_max, g.eps,
+                   g.c3_theta * g.tilt_max, g.c3_phi * g.tilt_max, g.eps,
                    g.k1_z, g.k1_phi, g.k1_theta, g.k1_psi, g.model_terms == 1, g.fuzzy_inputs == 0,
                    g.u1_min_g * self._mg, g.u1_max_g * self._mg)
 
@@ -218,7 +218,7 @@ class AT2FBC:
         # numpy call or attribute lookup saved is ~0.1-0.5 us (bench/autopilot_step.py).
         if self._pending is not None:
             self.adapt()
-        (cz, cpsi, c1t, c2t, c3t, c1p, c2p, c3p, lim_t, lim_p, _, eps, k1z, k1p, k1t, k1s,
+        (cz, cpsi, c1t, c2t, c3t, c1p, c2p, c3p, lim_t, lim_p, eps, k1z, k1p, k1t, k1s,
          explicit, state_inputs, u1_lo, u1_hi) = self._k
         m, grav = self._m, self._g
         ix, iy, iz = self._inertia
